@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(globe VERSION 0.1.0 LANGUAGES CXX C)
+
+# Release by default: the optimizer is the product, a Debug build is 20x slower.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GLOBE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GLOBE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(GLOBE_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(GLOBE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GlobeDependencies)
+
+if(GLOBE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings as errors for our own code only (third-party headers are SYSTEM includes).
+add_library(globe_warnings INTERFACE)
+target_compile_options(globe_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
+  -Wno-error=deprecated-declarations)
+
+# ---- the library: one folder per pipeline stage, globbed so stages can grow independently
+file(GLOB_RECURSE GLOBE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(globe STATIC ${GLOBE_SOURCES})
+add_library(globe::globe ALIAS globe)
+target_include_directories(globe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(globe PUBLIC Eigen3::Eigen globe_thirdparty_public
+  PRIVATE globe_warnings globe_thirdparty_private)
+target_compile_definitions(globe PUBLIC GLOBE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  GLOBE_VERSION="${PROJECT_VERSION}")
+
+# ---- the command-line tool
+file(GLOB GLOBE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/globe/*.cpp)
+add_executable(globe_cli ${GLOBE_APP_SOURCES})
+set_target_properties(globe_cli PROPERTIES OUTPUT_NAME globe RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(globe_cli PRIVATE globe::globe globe_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# ---- examples (compiled so they cannot rot)
+file(GLOB GLOBE_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.cpp)
+foreach(src ${GLOBE_EXAMPLES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(example_${name} ${src})
+  set_target_properties(example_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
+  target_link_libraries(example_${name} PRIVATE globe::globe globe_warnings)
+endforeach()
+
+if(GLOBE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GLOBE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(GLOBE_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

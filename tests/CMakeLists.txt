@@ -1,0 +1,30 @@
+# One GoogleTest executable per stage folder (tests/<stage>/*.cpp), all registered with CTest.
+# tests/support/ holds fixtures shared by every suite.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB GLOBE_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(globe_test_support STATIC ${GLOBE_TEST_SUPPORT})
+target_include_directories(globe_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(globe_test_support PUBLIC globe::globe GTest::gtest nlohmann_json::nlohmann_json
+  PRIVATE globe_warnings)
+target_compile_definitions(globe_test_support PUBLIC
+  GLOBE_SHARED_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/models"
+  GLOBE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data"
+  GLOBE_CLI="$<TARGET_FILE:globe_cli>")
+
+file(GLOB GLOBE_TEST_STAGES LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${GLOBE_TEST_STAGES})
+  get_filename_component(stage ${dir} NAME)
+  if(NOT IS_DIRECTORY ${dir} OR stage STREQUAL "support")
+    continue()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  add_executable(test_${stage} ${sources})
+  target_link_libraries(test_${stage} PRIVATE globe_test_support GTest::gtest_main globe_warnings)
+  add_dependencies(test_${stage} globe_cli)
+  gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${stage})
+endforeach()
