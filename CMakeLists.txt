@@ -28,16 +28,33 @@ add_library(globe_warnings INTERFACE)
 target_compile_options(globe_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
   -Wno-error=deprecated-declarations)
 
-# ---- the library: one folder per pipeline stage, globbed so stages can grow independently
-file(GLOB_RECURSE GLOBE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(globe STATIC ${GLOBE_SOURCES})
+# ---- the library: one static library per pipeline stage (src/<stage>/*.cpp, globbed so a stage
+# can grow without touching this file), linked in dependency order; globe::globe is all of them.
+set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh)
+set(GLOBE_DEPS_core)
+set(GLOBE_DEPS_mesh core)
+set(GLOBE_DEPS_pm mesh)
+set(GLOBE_DEPS_sphere pm)
+set(GLOBE_DEPS_domain sphere)
+set(GLOBE_DEPS_gim domain)
+set(GLOBE_DEPS_metrics mesh)
+set(GLOBE_DEPS_remesh gim metrics)
+add_library(globe INTERFACE)
 add_library(globe::globe ALIAS globe)
-target_include_directories(globe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(globe PUBLIC Eigen3::Eigen globe_thirdparty_public
-  PRIVATE globe_warnings globe_thirdparty_private)
-target_compile_definitions(globe PUBLIC GLOBE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-  GLOBE_VERSION="${PROJECT_VERSION}")
+foreach(stage ${GLOBE_STAGES})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
+  add_library(globe_${stage} STATIC ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/empty.cpp)
+  target_include_directories(globe_${stage} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(globe_${stage} PUBLIC Eigen3::Eigen globe_thirdparty_public
+    PRIVATE globe_warnings globe_thirdparty_private)
+  foreach(dep ${GLOBE_DEPS_${stage}})
+    target_link_libraries(globe_${stage} PUBLIC globe_${dep})
+  endforeach()
+  target_compile_definitions(globe_${stage} PUBLIC GLOBE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    GLOBE_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(globe INTERFACE globe_${stage})
+endforeach()
 
 # ---- the command-line tool
 file(GLOB GLOBE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/globe/*.cpp)

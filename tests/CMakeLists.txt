@@ -6,7 +6,7 @@ include(GoogleTest)
 file(GLOB GLOBE_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(globe_test_support STATIC ${GLOBE_TEST_SUPPORT})
 target_include_directories(globe_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(globe_test_support PUBLIC globe::globe GTest::gtest nlohmann_json::nlohmann_json
+target_link_libraries(globe_test_support PUBLIC globe_core GTest::gtest nlohmann_json::nlohmann_json
   PRIVATE globe_warnings)
 target_compile_definitions(globe_test_support PUBLIC
   GLOBE_SHARED_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/models"
@@ -25,6 +25,13 @@ foreach(dir ${GLOBE_TEST_STAGES})
   endif()
   add_executable(test_${stage} ${sources})
   target_link_libraries(test_${stage} PRIVATE globe_test_support GTest::gtest_main globe_warnings)
-  add_dependencies(test_${stage} globe_cli)
+  # Stage suites link only their stage (and what it depends on), so a stage under construction
+  # never breaks another stage's tests; suites named cli/robustness use the CLI binary.
+  if(stage IN_LIST GLOBE_STAGES)
+    target_link_libraries(test_${stage} PRIVATE globe_${stage})
+  else()
+    target_link_libraries(test_${stage} PRIVATE globe::globe)
+    add_dependencies(test_${stage} globe_cli)
+  endif()
   gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${stage})
 endforeach()

@@ -1,0 +1,1 @@
+// Keeps every stage library non-empty while its sources are being written.
