@@ -1,0 +1,50 @@
+// Spherical triangle maps (Praun & Hoppe 2003 §3.2, Table 1): ways to send a point with
+// barycentric coordinates (α, β, γ) in a planar triangle onto the spherical triangle with unit
+// corners A, B, C, and back. All maps send corners to corners and edges onto the great arcs.
+// Properties (Table 1): C⁰ across shared edges for all but Area; arc-length edges for TwoSlerp,
+// BussFillmore and Subdivision. Inverses are analytic (Gnomonic, BussFillmore, Area) or solved by
+// Newton iteration / recursive descent to |Δbary| < 1e-12.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "globe/core/types.h"
+
+namespace globe {
+
+enum class TriangleMap {
+  Gnomonic,  ///< central projection of αA + βB + γC
+  TwoSlerp,  ///< 2-slerp symmetrized: normalized α·2slerp(A,B,C) + β·2slerp(B,C,A) +
+             ///< γ·2slerp(C,A,B)
+  ArvoTurk,  ///< Arvo ∘ Turk⁻¹ symmetrized the same way (area-uniform before symmetrization)
+  BussFillmore,  ///< spherical weighted average: Σ w_i log_P(A_i) = 0
+  Area,          ///< barycentrics = ratios of the spherical sub-triangle areas
+  Subdivision,   ///< recursive 1-to-4 subdivision of both triangles (normalized edge midpoints)
+};
+
+/// Parses "gnomonic", "2-slerp", "arvo-turk", "buss-fillmore", "area", "subdivision".
+/// Throws globe::Error(InvalidInput) naming the accepted values otherwise.
+TriangleMap parse_triangle_map(std::string_view name);
+/// The names above.
+std::string triangle_map_name(TriangleMap map);
+
+/// Forward map: barycentric (α, β, γ) (≥ 0, summing to 1; small negative values are tolerated)
+/// → unit vector in the spherical triangle with unit corners A, B, C (CCW, smaller than a
+/// hemisphere).
+Vec3 triangle_map_forward(TriangleMap map, const Vec3& A, const Vec3& B, const Vec3& C,
+                          const Vec3& bary);
+
+/// Inverse map: unit vector P inside (or on) the spherical triangle → barycentric (α, β, γ) with
+/// forward(inverse(P)) = P to ~1e-13. Points slightly outside get slightly negative coordinates.
+Vec3 triangle_map_inverse(TriangleMap map, const Vec3& A, const Vec3& B, const Vec3& C,
+                          const Vec3& P);
+
+/// slerp(A, B, t): the point on the great arc A→B with arclen(A, P) = t · arclen(A, B).
+Vec3 slerp(const Vec3& A, const Vec3& B, double t);
+
+/// Area of the spherical triangle with unit corners A, B, C (signed: > 0 when CCW seen from
+/// outside).
+double spherical_triangle_area(const Vec3& A, const Vec3& B, const Vec3& C);
+
+}  // namespace globe
