@@ -1,0 +1,91 @@
+// Internal: one-vertex stretch minimization inside the kernel of its 1-ring, shared by
+// optimize_sphere_map and parametrize_sphere. A "star" is gathered per visit into small flat arrays
+// (mesh corners in the face's CCW order starting at the vertex, the two other sphere points, the
+// face weight), so the hot loop never touches the global adjacency.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <span>
+#include <vector>
+
+#include "globe/core/types.h"
+#include "globe/sphere/optimize.h"
+
+namespace globe::detail {
+
+struct StarFace {
+  Vec3 pv, pb, pc;  // mesh positions (scaled to A_M = 4π): the vertex, then the other two CCW
+  Vec3 sb, sc;      // sphere points of the other two corners
+  double weight;
+};
+
+/// Reusable per-thread scratch for optimizing one vertex.
+class VertexRelaxer {
+ public:
+  VertexRelaxer(const StretchOptions& stretch, VertexOptimizer method, int directions,
+                std::uint64_t seed)
+      : stretch_(stretch), method_(method), directions_(directions), rng_(seed) {}
+
+  /// Gathers the star of v: `vf` are v's incident face ids into `faces`.
+  void gather(Index v, std::span<const Index> vf, const std::vector<Face>& faces,
+              const Vec3* positions, const Vec3* sphere, const double* face_weight);
+
+  /// Energy of the gathered star with the vertex at p (+inf if degenerate).
+  double energy(const Vec3& p) const;
+  /// All star triangles positive (det > tol · chord²) with the vertex at p.
+  bool feasible(const Vec3& p) const;
+
+  struct Outcome {
+    Vec3 point;            // new position (== old if not moved)
+    double energy_before;  // star energy before
+    double energy_after;   // star energy after
+    bool moved;
+  };
+  /// One optimization of the gathered vertex from its current point p.
+  Outcome optimize(const Vec3& p, int iterations = 1);
+
+  std::span<const StarFace> star() const { return star_; }
+
+ private:
+  Outcome newton(const Vec3& p, int iterations);
+  Outcome line_search(const Vec3& p);
+  double local_scale(const Vec3& p) const;
+
+  StretchOptions stretch_;
+  VertexOptimizer method_;
+  int directions_;
+  std::mt19937_64 rng_;
+  std::vector<StarFace> star_;
+};
+
+/// Point strictly inside the kernel of the spherical polygon `ring` (CCW unit vectors, ≥ 3), or
+/// a zero vector if none was found. `hint` (unit) is a known point of the kernel's closure whose
+/// neighbourhood in direction `hint_direction` (tangent) is inside the kernel, used as fallback.
+Vec3 kernel_point(std::span<const Vec3> ring, const Vec3& hint, const Vec3& hint_direction);
+
+/// Priority-queue driven relaxation of vertices [0, n_vertices) of a mesh given by faces and
+/// per-vertex incident face lists. Used by optimize_sphere_map and the coarse-to-fine stage.
+struct RelaxProblem {
+  const std::vector<Face>* faces = nullptr;
+  std::span<const std::vector<Index>> vertex_faces;  // incident faces per vertex (unordered)
+  const Vec3* positions = nullptr;                   // scaled mesh positions
+  Vec3* sphere = nullptr;                            // in/out
+  const double* face_weight = nullptr;
+  const std::uint8_t* fixed = nullptr;  // may be null
+  Index n_vertices = 0;
+};
+
+struct RelaxStats {
+  std::int64_t visits = 0;
+  std::int64_t moves = 0;
+  bool converged = true;
+};
+
+/// Optimizes vertices by a max-priority queue on neighbourhood change; every vertex of `seeds`
+/// (or all if empty) starts with priority +inf. Stops when the top priority < threshold or after
+/// max_visits visits.
+RelaxStats relax_vertices(const RelaxProblem& problem, VertexRelaxer& relaxer,
+                          std::span<const Index> seeds, double threshold, std::int64_t max_visits);
+
+}  // namespace globe::detail

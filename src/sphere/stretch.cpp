@@ -1,0 +1,255 @@
+#include "globe/sphere/stretch.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "globe/core/error.h"
+#include "globe/core/timer.h"
+
+namespace globe {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A vertex of an integration piece: its unit sphere point, the barycentric coordinates (in the
+// mesh triangle's own corner order) of its gnomonic preimage, and n·q (n the normal of the plane
+// through the spherical triangle's corners), which weighs midpoints' preimages.
+struct PieceVertex {
+  Vec3 q;
+  Vec3 bary;
+  double w;
+};
+
+struct MeshTriangle {
+  double l01, l12, l20;  // squared edge lengths
+  double area;
+};
+
+struct Accumulator {
+  double energy = 0.0;
+  double plain = 0.0;
+  double mesh_area = 0.0;
+  double sphere_area = 0.0;
+  double linf = 0.0;
+};
+
+// |Σ d_j P_j|² for a barycentric difference d (Σ d_j = 0), from squared edge lengths only.
+inline double squared_length(const Vec3& d, const MeshTriangle& m) {
+  return -(d[0] * d[1] * m.l01 + d[1] * d[2] * m.l12 + d[2] * d[0] * m.l20);
+}
+
+inline double det3(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return a.dot(b.cross(c));
+}
+
+// One nearly planar piece: the affine map between the planar triangle through its sphere points
+// and the mesh sub-triangle of its preimages. σ1, σ2 are the singular values of J_φ (sphere plane
+// to mesh); S = σ1² + σ2² by the cotangent formula, σ1σ2 = A_M / A_S.
+void evaluate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVertex& v2,
+                    const MeshTriangle& m, const StretchOptions& o, Accumulator& acc) {
+  const Vec3 e01 = v1.q - v0.q;
+  const Vec3 e02 = v2.q - v0.q;
+  const Vec3 e12 = v2.q - v1.q;
+  const double four_as2 = e01.cross(e02).squaredNorm();
+  const double as = 0.5 * std::sqrt(four_as2);
+  const double am = m.area * std::abs(det3(v0.bary, v1.bary, v2.bary));
+  if (!(as > 0.0) || !(am > 0.0)) {
+    acc.energy = acc.plain = kInf;
+    acc.linf = kInf;
+    return;
+  }
+  const double l0 = squared_length(v2.bary - v1.bary, m);
+  const double l1 = squared_length(v0.bary - v2.bary, m);
+  const double l2 = squared_length(v1.bary - v0.bary, m);
+  const double dot0 = e01.dot(e02);
+  const double dot1 = -e12.dot(e01);
+  const double dot2 = e02.dot(e12);
+  const double s = (dot0 * l0 + dot1 * l1 + dot2 * l2) / four_as2;
+  const double d = am / as;
+  const double disc = std::sqrt(std::max(s * s - 4.0 * d * d, 0.0));
+  const double smax2 = 0.5 * (s + disc);
+  const double smin2 = 2.0 * d * d / (s + disc);
+  double plain, reg, linf;
+  const double half_p = 0.5 * o.regularizer_power;
+  if (o.direction == StretchDirection::SphereToSurface) {
+    plain = am * 0.5 * s;
+    reg = o.regularizer_epsilon > 0.0 ? o.regularizer_epsilon * am * std::pow(smin2, -half_p) : 0.0;
+    linf = std::sqrt(smax2);
+  } else {
+    plain = as * 0.5 * s / (d * d);
+    reg = o.regularizer_epsilon > 0.0 ? o.regularizer_epsilon * as * std::pow(smax2, half_p) : 0.0;
+    linf = 1.0 / std::sqrt(smin2);
+  }
+  acc.plain += plain;
+  acc.energy += plain + reg;
+  acc.mesh_area += am;
+  acc.sphere_area += as;
+  acc.linf = std::max(acc.linf, linf);
+}
+
+PieceVertex midpoint(const PieceVertex& a, const PieceVertex& b, const Vec3& n) {
+  PieceVertex m;
+  m.q = (a.q + b.q).normalized();
+  m.bary = (a.w * a.bary + b.w * b.bary) / (a.w + b.w);
+  m.w = n.dot(m.q);
+  return m;
+}
+
+void integrate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVertex& v2,
+                     const Vec3& n, const MeshTriangle& m, const StretchOptions& o, int level,
+                     Accumulator& acc) {
+  const double c2 = std::max(
+      {(v1.q - v0.q).squaredNorm(), (v2.q - v1.q).squaredNorm(), (v0.q - v2.q).squaredNorm()});
+  if (level >= o.max_subdivision_levels || c2 <= o.max_piece_chord * o.max_piece_chord) {
+    evaluate_piece(v0, v1, v2, m, o, acc);
+    return;
+  }
+  const PieceVertex m01 = midpoint(v0, v1, n);
+  const PieceVertex m12 = midpoint(v1, v2, n);
+  const PieceVertex m20 = midpoint(v2, v0, n);
+  integrate_piece(v0, m01, m20, n, m, o, level + 1, acc);
+  integrate_piece(m01, v1, m12, n, m, o, level + 1, acc);
+  integrate_piece(m20, m12, v2, n, m, o, level + 1, acc);
+  integrate_piece(m01, m12, m20, n, m, o, level + 1, acc);
+}
+
+}  // namespace
+
+FaceStretch face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
+                         const Vec3& b, const Vec3& c, const StretchOptions& options) {
+  MeshTriangle m;
+  m.l01 = (p1 - p0).squaredNorm();
+  m.l12 = (p2 - p1).squaredNorm();
+  m.l20 = (p0 - p2).squaredNorm();
+  m.area = 0.5 * (p1 - p0).cross(p2 - p0).norm();
+
+  const Vec3 n = (b - a).cross(c - a);
+  PieceVertex v[3] = {
+      {a, Vec3(1, 0, 0), n.dot(a)}, {b, Vec3(0, 1, 0), n.dot(b)}, {c, Vec3(0, 0, 1), n.dot(c)}};
+  // Longest edge (i, j), opposite corner k.
+  const double d01 = (b - a).squaredNorm(), d12 = (c - b).squaredNorm(),
+               d20 = (a - c).squaredNorm();
+  int i = 0, j = 1, k = 2;
+  if (d12 >= d01 && d12 >= d20) {
+    i = 1, j = 2, k = 0;
+  } else if (d20 >= d01 && d20 >= d12) {
+    i = 2, j = 0, k = 1;
+  }
+  Accumulator acc;
+  const Vec3& A = v[i].q;
+  const Vec3& B = v[j].q;
+  const Vec3& C = v[k].q;
+  const double ab = A.dot(B), ac = A.dot(C), bc = B.dot(C);
+  // Foot of the perpendicular from C onto the great circle AB: proportional to xA + yB.
+  const double x = ac - ab * bc;
+  const double y = bc - ab * ac;
+  if (x > 0.0 && y > 0.0) {
+    PieceVertex f;
+    const Vec3 fx = x * A + y * B;
+    f.q = fx.normalized();
+    f.bary = (x * v[i].bary + y * v[j].bary) / (x + y);
+    f.w = n.dot(f.q);
+    integrate_piece(v[i], f, v[k], n, m, options, 0, acc);
+    integrate_piece(f, v[j], v[k], n, m, options, 0, acc);
+  } else {
+    integrate_piece(v[0], v[1], v[2], n, m, options, 0, acc);
+  }
+  FaceStretch r;
+  r.energy = acc.energy;
+  r.energy_plain = acc.plain;
+  r.mesh_area = m.area;
+  r.sphere_area = acc.sphere_area;
+  r.linf = acc.linf;
+  if (!std::isfinite(r.energy)) r.energy = r.energy_plain = kInf;
+  return r;
+}
+
+double spherical_triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double det = det3(a, b, c);
+  const double denom = 1.0 + a.dot(b) + b.dot(c) + c.dot(a);
+  return 2.0 * std::atan2(det, denom);
+}
+
+bool is_positive_spherical_triangle(const Vec3& a, const Vec3& b, const Vec3& c,
+                                    double relative_tolerance) {
+  const double det = det3(a, b, c);
+  const double c2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return det > relative_tolerance * c2 && det > 0.0;
+}
+
+std::vector<double> stretch_face_weights(const Mesh& mesh, const StretchOptions& options) {
+  std::vector<double> w(mesh.faces.size(), 1.0);
+  if (!mesh.hole_faces.empty()) {
+    for (std::size_t f = 0; f < w.size(); ++f)
+      if (mesh.hole_faces[f]) w[f] = options.hole_face_weight;
+  }
+  return w;
+}
+
+StretchResult measure_stretch(const Mesh& mesh, std::span<const Vec3> sphere_points,
+                              const StretchOptions& options) {
+  Stopwatch watch;
+  const std::string name = mesh.name.empty() ? std::string("mesh") : mesh.name;
+  if (sphere_points.size() != mesh.positions.size())
+    throw_invalid_input(name + ": " + std::to_string(sphere_points.size()) + " sphere points for " +
+                        std::to_string(mesh.positions.size()) +
+                        " vertices; pass one sphere point per vertex");
+  if (!mesh.hole_faces.empty() && mesh.hole_faces.size() != mesh.faces.size())
+    throw_invalid_input(name + ": hole_faces has " + std::to_string(mesh.hole_faces.size()) +
+                        " entries for " + std::to_string(mesh.faces.size()) + " faces");
+  for (std::size_t v = 0; v < sphere_points.size(); ++v)
+    if (!sphere_points[v].allFinite())
+      throw_invalid_input(name + ": sphere point " + std::to_string(v) + " is not finite");
+  const double area = surface_area(mesh);
+  if (!(area > 0.0) || !std::isfinite(area))
+    throw_invalid_input(name + ": the surface has no area; nothing to measure");
+  const double scale = std::sqrt(kFourPi / area);
+  const std::vector<double> weight = stretch_face_weights(mesh, options);
+
+  StretchResult r;
+  r.min_spherical_area = mesh.faces.empty() ? 0.0 : kInf;
+  if (options.per_face) r.face_stretch.assign(mesh.faces.size(), 0.0);
+  // S→M divides by the spherical area (4π); M→S by the planar pieces' area it integrates over,
+  // which keeps its efficiency ≤ 1 by Cauchy-Schwarz.
+  double e_plain = 0.0, e_all = 0.0, am_w = 0.0, as_w = 0.0, ap_w = 0.0;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    const Face& t = mesh.faces[f];
+    const Vec3& a = sphere_points[t[0]];
+    const Vec3& b = sphere_points[t[1]];
+    const Vec3& c = sphere_points[t[2]];
+    const double sa = spherical_triangle_area(a, b, c);
+    r.spherical_area += sa;
+    r.min_spherical_area = std::min(r.min_spherical_area, sa);
+    if (!(det3(a, b, c) > 0.0)) ++r.flipped_triangles;
+    const FaceStretch fs = face_stretch(scale * mesh.positions[t[0]], scale * mesh.positions[t[1]],
+                                        scale * mesh.positions[t[2]], a, b, c, options);
+    e_plain += weight[f] * fs.energy_plain;
+    e_all += weight[f] * fs.energy;
+    am_w += weight[f] * fs.mesh_area;
+    as_w += weight[f] * std::max(sa, 0.0);
+    ap_w += weight[f] * fs.sphere_area;
+    if (weight[f] >= 1.0) r.linf_stretch = std::max(r.linf_stretch, fs.linf);
+    if (options.per_face) {
+      const double denom =
+          options.direction == StretchDirection::SphereToSurface ? fs.mesh_area : fs.sphere_area;
+      r.face_stretch[f] = denom > 0.0 ? std::sqrt(fs.energy_plain / denom) : kInf;
+    }
+  }
+  r.energy = e_all;
+  if (std::isfinite(e_plain) && e_plain > 0.0 && as_w > 0.0) {
+    if (options.direction == StretchDirection::SphereToSurface)
+      r.stretch_efficiency = am_w * am_w / (as_w * e_plain);
+    else
+      r.stretch_efficiency = ap_w * ap_w / (am_w * e_plain);
+    r.rms_stretch = 1.0 / std::sqrt(r.stretch_efficiency);
+  } else {
+    r.stretch_efficiency = 0.0;
+    r.rms_stretch = kInf;
+  }
+  r.seconds = watch.seconds();
+  return r;
+}
+
+}  // namespace globe

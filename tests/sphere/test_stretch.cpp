@@ -1,0 +1,197 @@
+// Stretch metric (§3.4) and the embedding-preserving optimizer on procedural shapes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "globe/core/error.h"
+#include "globe/mesh/shapes.h"
+#include "globe/sphere/optimize.h"
+#include "globe/sphere/stretch.h"
+
+namespace globe {
+namespace {
+
+std::vector<Vec3> radial(const Mesh& m) {
+  std::vector<Vec3> s;
+  for (const Vec3& p : m.positions) s.push_back(p.normalized());
+  return s;
+}
+
+// A smooth, embedding-preserving distortion: rotate points about z by an angle that depends on z.
+std::vector<Vec3> twisted(const std::vector<Vec3>& s, double amount) {
+  std::vector<Vec3> out;
+  for (const Vec3& p : s) {
+    const double a = amount * p.z();
+    out.push_back(Vec3(std::cos(a) * p.x() - std::sin(a) * p.y(),
+                       std::sin(a) * p.x() + std::cos(a) * p.y(), p.z()));
+  }
+  return out;
+}
+
+// Pushes points toward the north pole: (x, y, z) -> normalize(x, y, z + k).
+std::vector<Vec3> squeezed(const std::vector<Vec3>& s, double k) {
+  std::vector<Vec3> out;
+  for (const Vec3& p : s) out.push_back((p + Vec3(0, 0, k)).normalized());
+  return out;
+}
+
+TEST(Stretch, RoundSphereMappedRadiallyApproachesOne) {
+  double previous = 0.0;
+  for (int level = 1; level <= 4; ++level) {
+    const Mesh m = shapes::icosphere(level);
+    const StretchResult r = measure_stretch(m, radial(m));
+    EXPECT_LE(r.stretch_efficiency, 1.0);
+    EXPECT_GT(r.stretch_efficiency, previous);
+    EXPECT_EQ(r.flipped_triangles, 0);
+    EXPECT_NEAR(r.spherical_area, kFourPi, 1e-9);
+    previous = r.stretch_efficiency;
+  }
+  EXPECT_GT(previous, 0.995);
+}
+
+TEST(Stretch, BothDirectionsAreBoundedAndScaleInvariant) {
+  Mesh m = shapes::icosphere(3);
+  const auto s = radial(m);
+  for (auto dir : {StretchDirection::SphereToSurface, StretchDirection::SurfaceToSphere}) {
+    StretchOptions o{.direction = dir};
+    const double e1 = measure_stretch(m, s, o).stretch_efficiency;
+    Mesh big = m;
+    for (Vec3& p : big.positions) p *= 37.0;
+    const double e2 = measure_stretch(big, s, o).stretch_efficiency;
+    EXPECT_NEAR(e1, e2, 1e-12);
+    EXPECT_LE(e1, 1.0);
+    EXPECT_GT(e1, 0.99);
+  }
+}
+
+TEST(Stretch, DropsForDistortedMaps) {
+  const Mesh m = shapes::icosphere(4);
+  const auto s = radial(m);
+  for (auto dir : {StretchDirection::SphereToSurface, StretchDirection::SurfaceToSphere}) {
+    StretchOptions o{.direction = dir};
+    const double e0 = measure_stretch(m, s, o).stretch_efficiency;
+    const double e1 = measure_stretch(m, twisted(s, 0.8), o).stretch_efficiency;
+    const double e2 = measure_stretch(m, twisted(s, 2.0), o).stretch_efficiency;
+    const double e3 = measure_stretch(m, squeezed(s, 0.6), o).stretch_efficiency;
+    EXPECT_LT(e1, e0);
+    EXPECT_LT(e2, e1);
+    EXPECT_LT(e3, 0.9 * e0);
+  }
+}
+
+TEST(Stretch, FlippedTrianglesAreCounted) {
+  const Mesh m = shapes::octahedron();
+  auto s = radial(m);
+  for (Vec3& p : s) p.x() = -p.x();  // a reflection flips every triangle
+  const StretchResult r = measure_stretch(m, s);
+  EXPECT_EQ(r.flipped_triangles, 8);
+  EXPECT_NEAR(r.spherical_area, -kFourPi, 1e-9);
+}
+
+TEST(Stretch, CoarseFaceIntegrationConverges) {
+  // One octant: the integration must converge as pieces shrink, and caps are split into needles.
+  const Vec3 a(1, 0, 0), b(0, 1, 0), c(0, 0, 1);
+  const double s = std::sqrt(kFourPi / 8.0 / (std::sqrt(3.0) / 2.0));
+  StretchOptions o;
+  o.regularizer_epsilon = 0.0;
+  double prev = 0.0, diff = 1e300;
+  for (double h : {0.8, 0.4, 0.2, 0.1, 0.05}) {
+    o.max_piece_chord = h;
+    o.max_subdivision_levels = 10;
+    const double e = face_stretch(s * a, s * b, s * c, a, b, c, o).energy;
+    if (prev > 0.0) {
+      EXPECT_LT(std::abs(e - prev), diff * 1.01);
+      diff = std::abs(e - prev);
+    }
+    prev = e;
+  }
+  EXPECT_LT(diff / prev, 1e-3);
+}
+
+TEST(Stretch, ThinCapHasLargeStretch) {
+  // A cap: C close to the arc AB. The split makes its stretch blow up as it degenerates.
+  const Vec3 a = Vec3(1, -0.1, 0).normalized(), b = Vec3(1, 0.1, 0).normalized();
+  const Vec3 p0(0, 0, 0), p1(0.2, 0, 0), p2(0.1, 0.17, 0);
+  double prev = 0.0;
+  for (double z : {0.05, 0.01, 0.002}) {
+    const Vec3 c = Vec3(1, 0, z).normalized();
+    const double e = face_stretch(p0, p1, p2, a, b, c).energy;
+    EXPECT_GT(e, 2.0 * prev);
+    prev = e;
+  }
+}
+
+TEST(Stretch, RejectsBadInput) {
+  const Mesh m = shapes::tetrahedron();
+  std::vector<Vec3> s(3, Vec3::UnitX());
+  EXPECT_THROW(measure_stretch(m, s), Error);
+}
+
+TEST(Stretch, HoleFacesAreDownWeighted) {
+  Mesh m = shapes::icosphere(2);
+  m.hole_faces.assign(m.faces.size(), 0);
+  m.hole_faces[0] = 1;
+  const auto w = stretch_face_weights(m);
+  EXPECT_DOUBLE_EQ(w[0], 1e-6);
+  EXPECT_DOUBLE_EQ(w[1], 1.0);
+}
+
+void expect_embedding(const Mesh& m, const std::vector<Vec3>& s) {
+  const StretchResult r = measure_stretch(m, s);
+  EXPECT_EQ(r.flipped_triangles, 0);
+  EXPECT_GT(r.min_spherical_area, 0.0);
+  EXPECT_NEAR(r.spherical_area / kFourPi, 1.0, 1e-6);
+  for (const Vec3& p : s) ASSERT_TRUE(p.allFinite());
+}
+
+TEST(Optimize, ImprovesDistortedMapAndKeepsEmbedding) {
+  for (auto method : {VertexOptimizer::Newton, VertexOptimizer::PaperLineSearch}) {
+    for (auto dir : {StretchDirection::SphereToSurface, StretchDirection::SurfaceToSphere}) {
+      const Mesh m = shapes::icosphere(2);
+      auto s = squeezed(twisted(radial(m), 0.6), 0.15);
+      SphereOptimizeOptions o;
+      o.method = method;
+      o.stretch.direction = dir;
+      const double before = measure_stretch(m, s, o.stretch).stretch_efficiency;
+      const auto r = optimize_sphere_map(m, s, o);
+      const double after = measure_stretch(m, s, o.stretch).stretch_efficiency;
+      EXPECT_LT(r.energy_after, r.energy_before);
+      EXPECT_GT(after, before + 0.02) << r.vertex_visits << " visits";
+      EXPECT_GT(after, 0.9);
+      expect_embedding(m, s);
+    }
+  }
+}
+
+TEST(Optimize, FixedVerticesDoNotMove) {
+  const Mesh m = shapes::icosphere(2);
+  auto s = squeezed(radial(m), 0.4);
+  const auto s0 = s;
+  SphereOptimizeOptions o;
+  o.fixed_vertices.assign(m.positions.size(), 0);
+  for (std::size_t v = 0; v < 12; ++v) o.fixed_vertices[v] = 1;
+  optimize_sphere_map(m, s, o);
+  for (std::size_t v = 0; v < 12; ++v) EXPECT_EQ(s[v], s0[v]);
+  bool moved = false;
+  for (std::size_t v = 12; v < s.size(); ++v) moved = moved || s[v] != s0[v];
+  EXPECT_TRUE(moved);
+  expect_embedding(m, s);
+}
+
+TEST(Optimize, HighValenceUvSphereStaysEmbedded) {
+  const Mesh m = shapes::uv_sphere(12, 40);
+  auto s = twisted(radial(m), 1.0);
+  optimize_sphere_map(m, s);
+  expect_embedding(m, s);
+}
+
+TEST(Optimize, RejectsNonEmbedding) {
+  const Mesh m = shapes::octahedron();
+  auto s = radial(m);
+  for (Vec3& p : s) p.x() = -p.x();
+  EXPECT_THROW(optimize_sphere_map(m, s), Error);
+}
+
+}  // namespace
+}  // namespace globe
