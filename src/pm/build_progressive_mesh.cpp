@@ -1,0 +1,485 @@
+// Progressive mesh construction by half-edge collapses (paper §3.5, Hoppe 1996); the cost and the
+// legality tests are described in include/globe/pm/progressive_mesh.h and docs/pm.md.
+//
+// Data structure: flat face array (input corner slots kept, so orientation and corner order survive
+// every collapse) plus one small vector of incident faces per vertex. A half-edge collapse u -> v
+// only rewrites the faces of u, so this is all the adjacency the collapse needs; neighbours are
+// read off the faces (the vertex after u in each face of u). Measured against OpenMesh's halfedge
+// mesh + decimater in docs/pm.md: this is several times faster and makes recording vsplits trivial.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <queue>
+#include <string>
+#include <vector>
+
+#include "globe/core/error.h"
+#include "globe/core/timer.h"
+#include "globe/pm/progressive_mesh.h"
+#include "pm/detail/topology_check.h"
+
+namespace globe {
+namespace {
+
+constexpr double kSqrt3 = 1.7320508075688772;
+
+// Symmetric 4x4 quadric: [A b; b^T c] stored as its 10 distinct entries.
+struct Quadric {
+  std::array<double, 10> q{};  // a00 a01 a02 b0 a11 a12 b1 a22 b2 c
+
+  void add_plane(const Vec3& n, double d, double w) {
+    q[0] += w * n.x() * n.x();
+    q[1] += w * n.x() * n.y();
+    q[2] += w * n.x() * n.z();
+    q[3] += w * n.x() * d;
+    q[4] += w * n.y() * n.y();
+    q[5] += w * n.y() * n.z();
+    q[6] += w * n.y() * d;
+    q[7] += w * n.z() * n.z();
+    q[8] += w * n.z() * d;
+    q[9] += w * d * d;
+  }
+  void operator+=(const Quadric& o) {
+    for (int i = 0; i < 10; ++i) q[i] += o.q[i];
+  }
+  double eval(const Vec3& p) const {
+    const double x = p.x(), y = p.y(), z = p.z();
+    return x * (q[0] * x + 2.0 * (q[1] * y + q[2] * z + q[3])) +
+           y * (q[4] * y + 2.0 * (q[5] * z + q[6])) + z * (q[7] * z + 2.0 * q[8]) + q[9];
+  }
+};
+
+inline int slot_of(const Face& f, Index v) {
+  return f[0] == v ? 0 : (f[1] == v ? 1 : 2);
+}
+
+// Aspect ratio in [0, 1]: 1 for an equilateral triangle, 0 for a degenerate one.
+inline double quality(const Vec3& a, const Vec3& b, const Vec3& c, double twice_area) {
+  const double s = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
+  return s > 0.0 ? 2.0 * kSqrt3 * twice_area / s : 0.0;
+}
+
+struct HeapEntry {
+  double cost;
+  Index vertex;
+  std::uint32_t version;
+  // std::priority_queue is a max-heap: "less" means "popped later".
+  bool operator<(const HeapEntry& o) const {
+    if (cost != o.cost) return cost > o.cost;
+    return vertex > o.vertex;
+  }
+};
+
+struct Collapse {
+  Index u, v, vl, vr, fl, fr;  // input ids; fl = (v, u, vl), fr = (u, v, vr)
+  std::uint8_t rot_l, rot_r;   // left rotations of (vs, vt, vl) / (vt, vs, vr) to input order
+};
+
+struct Evaluation {
+  Index fl = -1, fr = -1, vl = -1, vr = -1;
+  double cost = 0.0;
+};
+
+enum class Mode { Strict = 0, Relaxed = 1, Topology = 2 };
+
+class Simplifier {
+ public:
+  Simplifier(const Mesh& mesh, const ProgressiveMeshOptions& options)
+      : options_(options), faces_(mesh.faces) {
+    const Index nv = mesh.n_vertices();
+    const Index nf = mesh.n_faces();
+    const double diag = bbox_diagonal(mesh);
+    const double scale = diag > 0.0 ? 1.0 / diag : 1.0;
+    Vec3 lo = mesh.positions[0];
+    for (const Vec3& p : mesh.positions) lo = lo.cwiseMin(p);
+    p_.resize(nv);
+    for (Index i = 0; i < nv; ++i) p_[i] = (mesh.positions[i] - lo) * scale;
+
+    std::vector<Index> degree(nv, 0);
+    for (const Face& f : faces_)
+      for (Index v : f) ++degree[v];
+    vf_.resize(nv);
+    for (Index i = 0; i < nv; ++i) vf_[i].reserve(degree[i] + 2);
+    for (Index f = 0; f < nf; ++f)
+      for (Index v : faces_[f]) vf_[v].push_back(f);
+    face_alive_.assign(nf, 1);
+
+    q_.resize(nv);
+    for (Index f = 0; f < nf; ++f) {
+      const Face& t = faces_[f];
+      Vec3 n = (p_[t[1]] - p_[t[0]]).cross(p_[t[2]] - p_[t[0]]);
+      const double len = n.norm();
+      if (len <= 0.0) continue;
+      n /= len;
+      const double d = -n.dot(p_[t[0]]);
+      const double area = 0.5 * len;
+      for (Index v : t) q_[v].add_plane(n, d, area);
+    }
+    target_.assign(nv, -1);
+    version_.assign(nv, 0);
+    mark_.assign(nv, 0);
+    alive_vertices_ = nv;
+    cos_strict_ = std::cos(options.max_normal_change_deg * kPi / 180.0);
+    cos_relaxed_ = std::cos(options.relaxed_max_normal_change_deg * kPi / 180.0);
+  }
+
+  void run(ProgressiveMeshResult& result, const Progress& progress) {
+    const Index target = options_.target_vertices;
+    const Index total = alive_vertices_ - target;
+    records_.reserve(std::max<Index>(total, 0));
+    rebuild_heap();
+    Index since_rebuild = 0;
+    int rebuilds_in_mode = 0;
+    Index next_report = 0;
+    const Index report_step = std::max<Index>(1, total / 100);
+    while (alive_vertices_ > target) {
+      if (heap_.empty()) {
+        // Entries of vertices two rings away from a collapse can go stale without a recompute;
+        // a full rebuild catches them before the tests are relaxed.
+        if (since_rebuild > 0 && rebuilds_in_mode < 16) {
+          ++rebuilds_in_mode;
+        } else if (mode_ != Mode::Topology) {
+          mode_ = static_cast<Mode>(static_cast<int>(mode_) + 1);
+          rebuilds_in_mode = 0;
+        } else {
+          throw_numerical_error("progressive mesh: no legal edge collapse left at " +
+                                std::to_string(alive_vertices_) +
+                                " vertices (the input is not a genus-0 manifold?)");
+        }
+        since_rebuild = 0;
+        rebuild_heap();
+        continue;
+      }
+      const HeapEntry top = heap_.top();
+      heap_.pop();
+      const Index u = top.vertex;
+      if (top.version != version_[u]) continue;
+      const Index v = target_[u];
+      mark_ring(u);
+      Evaluation e;
+      if (!evaluate(u, v, e)) {
+        ++result.n_rejected_collapses;
+        recompute(u);
+        continue;
+      }
+      if (e.cost > top.cost * (1.0 + 1e-12) + 1e-300) {  // stale (cheaper when queued): requeue
+        recompute(u);
+        continue;
+      }
+      collapse(u, v, e);
+      ++since_rebuild;
+      if (mode_ == Mode::Relaxed) ++result.n_relaxed_collapses;
+      if (mode_ == Mode::Topology) ++result.n_topology_collapses;
+      const Index done = static_cast<Index>(records_.size());
+      if (done >= next_report) {
+        report_progress(progress, "progressive mesh", static_cast<double>(done) / total);
+        next_report = done + report_step;
+      }
+    }
+    result.n_collapses = static_cast<Index>(records_.size());
+  }
+
+  ProgressiveMesh make_progressive_mesh(const Mesh& mesh) const {
+    const Index nv = mesh.n_vertices();
+    const Index nf = mesh.n_faces();
+    const Index n_collapses = static_cast<Index>(records_.size());
+    const Index nb = nv - n_collapses;
+    const Index nbf = nf - 2 * n_collapses;
+
+    std::vector<Index> pm_vertex(nv, -1), pm_face(nf, -1);
+    Index next = 0;
+    for (Index v = 0; v < nv; ++v)
+      if (!vf_[v].empty()) pm_vertex[v] = next++;
+    next = 0;
+    for (Index f = 0; f < nf; ++f)
+      if (face_alive_[f]) pm_face[f] = next++;
+    for (Index j = 0; j < n_collapses; ++j) {
+      const Collapse& c = records_[j];
+      const Index i = n_collapses - 1 - j;  // vsplit index
+      pm_vertex[c.u] = nb + i;
+      pm_face[c.fl] = nbf + 2 * i;
+      pm_face[c.fr] = nbf + 2 * i + 1;
+    }
+
+    ProgressiveMesh pm;
+    pm.vertex_to_input.resize(nv);
+    for (Index v = 0; v < nv; ++v) pm.vertex_to_input[pm_vertex[v]] = v;
+    pm.face_to_input.resize(nf);
+    for (Index f = 0; f < nf; ++f) pm.face_to_input[pm_face[f]] = f;
+    pm.face_rotation.assign(nf, 0);
+
+    Mesh& base = pm.base;
+    base.name = mesh.name;
+    base.positions.resize(nb);
+    for (Index b = 0; b < nb; ++b) base.positions[b] = mesh.positions[pm.vertex_to_input[b]];
+    base.faces.resize(nbf);
+    for (Index b = 0; b < nbf; ++b) {
+      const Face& t = faces_[pm.face_to_input[b]];
+      base.faces[b] = {pm_vertex[t[0]], pm_vertex[t[1]], pm_vertex[t[2]]};
+    }
+    auto split_attribute = [&](const auto& input, auto& base_out, auto& vsplit_out) {
+      if (input.empty()) return;
+      base_out.resize(nb);
+      for (Index b = 0; b < nb; ++b) base_out[b] = input[pm.vertex_to_input[b]];
+      vsplit_out.resize(n_collapses);
+      for (Index i = 0; i < n_collapses; ++i) vsplit_out[i] = input[pm.vertex_to_input[nb + i]];
+    };
+    split_attribute(mesh.normals, base.normals, pm.vsplit_normals);
+    split_attribute(mesh.colors, base.colors, pm.vsplit_colors);
+    split_attribute(mesh.texcoords, base.texcoords, pm.vsplit_texcoords);
+    if (!mesh.hole_faces.empty()) {
+      pm.hole_faces.resize(nf);
+      for (Index f = 0; f < nf; ++f) pm.hole_faces[f] = mesh.hole_faces[pm.face_to_input[f]];
+      base.hole_faces.assign(pm.hole_faces.begin(), pm.hole_faces.begin() + nbf);
+    }
+
+    pm.vsplits.resize(n_collapses);
+    for (Index j = 0; j < n_collapses; ++j) {
+      const Collapse& c = records_[j];
+      const Index i = n_collapses - 1 - j;
+      Vsplit& s = pm.vsplits[i];
+      s.vs = pm_vertex[c.v];
+      s.vl = pm_vertex[c.vl];
+      s.vr = pm_vertex[c.vr];
+      s.position = mesh.positions[c.u];
+      pm.face_rotation[nbf + 2 * i] = c.rot_l;
+      pm.face_rotation[nbf + 2 * i + 1] = c.rot_r;
+    }
+    return pm;
+  }
+
+ private:
+  void rebuild_heap() {
+    heap_ = {};
+    for (Index u = 0; u < static_cast<Index>(vf_.size()); ++u)
+      if (!vf_[u].empty()) recompute(u);
+  }
+
+  // Marks the neighbours of u with a fresh stamp (for the link condition).
+  void mark_ring(Index u) {
+    if (++stamp_ == 0) {
+      std::fill(mark_.begin(), mark_.end(), 0);
+      stamp_ = 1;
+    }
+    for (Index f : vf_[u]) {
+      const Face& t = faces_[f];
+      mark_[t[(slot_of(t, u) + 1) % 3]] = stamp_;
+    }
+  }
+
+  // Legality and cost of the half-edge collapse u -> v; needs mark_ring(u) first.
+  bool evaluate(Index u, Index v, Evaluation& e) const {
+    e.fl = e.fr = -1;
+    for (Index f : vf_[u]) {
+      const Face& t = faces_[f];
+      const int k = slot_of(t, u);
+      const Index a = t[(k + 1) % 3], b = t[(k + 2) % 3];
+      if (a == v) {
+        e.fr = f;
+        e.vr = b;
+      } else if (b == v) {
+        e.fl = f;
+        e.vl = a;
+      }
+    }
+    if (e.fl < 0 || e.fr < 0) return false;
+    if (vf_[e.vl].size() <= 3 || vf_[e.vr].size() <= 3) return false;
+    // Link condition: the common neighbours of u and v must be exactly vl and vr.
+    int common = 0;
+    for (Index f : vf_[v]) {
+      const Face& t = faces_[f];
+      if (mark_[t[(slot_of(t, v) + 1) % 3]] == stamp_) ++common;
+    }
+    if (common != 2) return false;
+
+    const Vec3& pv = p_[v];
+    const Vec3& pu = p_[u];
+    double q_min = 1.0;
+    const double cos_limit = mode_ == Mode::Strict ? cos_strict_ : cos_relaxed_;
+    const double q_limit = mode_ == Mode::Strict ? options_.min_triangle_quality : 1e-9;
+    for (Index f : vf_[u]) {
+      if (f == e.fl || f == e.fr) continue;
+      const Face& t = faces_[f];
+      const int k = slot_of(t, u);
+      const Vec3& pa = p_[t[(k + 1) % 3]];
+      const Vec3& pb = p_[t[(k + 2) % 3]];
+      const Vec3 n_new = (pa - pv).cross(pb - pv);
+      const double len_new = n_new.norm();
+      const double q = quality(pv, pa, pb, len_new);
+      q_min = std::min(q_min, q);
+      if (mode_ == Mode::Topology) continue;
+      if (q < q_limit) return false;
+      const Vec3 n_old = (pa - pu).cross(pb - pu);
+      const double len_old = n_old.norm();
+      if (len_old > 0.0 && n_old.dot(n_new) < cos_limit * len_old * len_new) return false;
+    }
+    double penalty = 0.0;
+    if (alive_vertices_ == 5 && options_.target_vertices == 4) {
+      // The last collapse must leave a proper (positively oriented) tetrahedron.
+      if (final_volume(u, v, e) <= 1e-9) {
+        if (mode_ != Mode::Topology) return false;
+        penalty = 1e6;
+      }
+    }
+    const double l2 = (pu - pv).squaredNorm();
+    q_min = std::max(q_min, 1e-6);
+    Quadric sum = q_[u];
+    sum += q_[v];
+    e.cost = std::max(0.0, sum.eval(pv)) + options_.shape_weight * l2 * l2 * (1.0 / q_min - 1.0) +
+             penalty;
+    return true;
+  }
+
+  // Six times the signed volume of the tetrahedron that collapsing u -> v leaves (5 vertices now).
+  double final_volume(Index u, Index v, const Evaluation& e) const {
+    Index a = -1, b = -1;
+    for (Index f : vf_[u]) {
+      if (f == e.fl || f == e.fr) continue;
+      const Face& t = faces_[f];
+      const int k = slot_of(t, u);
+      a = t[(k + 1) % 3];
+      b = t[(k + 2) % 3];
+      break;
+    }
+    if (a < 0) return 0.0;
+    Index c = -1;
+    for (Index w : {u, v})
+      for (Index f : vf_[w])
+        for (Index x : faces_[f])
+          if (x != u && x != v && x != a && x != b) c = x;
+    if (c < 0) return 0.0;
+    const Vec3& pv = p_[v];
+    return (p_[b] - pv).dot((p_[a] - pv).cross(p_[c] - pv));
+  }
+
+  void recompute(Index u) {
+    ++version_[u];
+    target_[u] = -1;
+    mark_ring(u);
+    Evaluation e;
+    double best = 0.0;
+    Index best_v = -1;
+    for (Index f : vf_[u]) {
+      const Face& t = faces_[f];
+      const Index v = t[(slot_of(t, u) + 1) % 3];
+      if (!evaluate(u, v, e)) {
+        ++n_rejected_;
+        continue;
+      }
+      if (best_v < 0 || e.cost < best || (e.cost == best && v < best_v)) {
+        best = e.cost;
+        best_v = v;
+      }
+    }
+    if (best_v < 0) return;
+    target_[u] = best_v;
+    heap_.push({best, u, version_[u]});
+  }
+
+  static void erase_face(std::vector<Index>& list, Index f) {
+    auto it = std::find(list.begin(), list.end(), f);
+    *it = list.back();
+    list.pop_back();
+  }
+
+  void collapse(Index u, Index v, const Evaluation& e) {
+    Collapse c{u, v, e.vl, e.vr, e.fl, e.fr, 0, 0};
+    // PM face (vs, vt, vl) starts at the slot of v in fl, (vt, vs, vr) at the slot of u in fr;
+    // rotating left by (3 - slot) % 3 gives the input corner order back.
+    c.rot_l = static_cast<std::uint8_t>((3 - slot_of(faces_[e.fl], v)) % 3);
+    c.rot_r = static_cast<std::uint8_t>((3 - slot_of(faces_[e.fr], u)) % 3);
+    records_.push_back(c);
+
+    face_alive_[e.fl] = face_alive_[e.fr] = 0;
+    erase_face(vf_[v], e.fl);
+    erase_face(vf_[v], e.fr);
+    erase_face(vf_[e.vl], e.fl);
+    erase_face(vf_[e.vr], e.fr);
+    for (Index f : vf_[u]) {
+      if (f == e.fl || f == e.fr) continue;
+      Face& t = faces_[f];
+      t[slot_of(t, u)] = v;
+      vf_[v].push_back(f);
+    }
+    vf_[u].clear();
+    vf_[u].shrink_to_fit();
+    q_[v] += q_[u];
+    ++version_[u];
+    --alive_vertices_;
+
+    recompute(v);
+    // Copy the ring first: recompute() reuses the marks.
+    ring_.clear();
+    for (Index f : vf_[v]) {
+      const Face& t = faces_[f];
+      ring_.push_back(t[(slot_of(t, v) + 1) % 3]);
+    }
+    for (Index w : ring_) recompute(w);
+  }
+
+  const ProgressiveMeshOptions& options_;
+  std::vector<Face> faces_;
+  std::vector<Vec3> p_;
+  std::vector<std::vector<Index>> vf_;
+  std::vector<std::uint8_t> face_alive_;
+  std::vector<Quadric> q_;
+  std::vector<Index> target_;
+  std::vector<std::uint32_t> version_;
+  std::vector<std::uint32_t> mark_;
+  std::uint32_t stamp_ = 0;
+  std::priority_queue<HeapEntry> heap_;
+  std::vector<Index> ring_;
+  std::vector<Collapse> records_;
+  Index alive_vertices_ = 0;
+  Mode mode_ = Mode::Strict;
+  double cos_strict_ = 0.5, cos_relaxed_ = -0.9;
+
+ public:
+  Index n_rejected_ = 0;
+};
+
+void check_options(const ProgressiveMeshOptions& o, const Mesh& mesh) {
+  if (o.target_vertices < 4)
+    throw_invalid_input("progressive mesh: target_vertices must be >= 4 (got " +
+                        std::to_string(o.target_vertices) + ")");
+  if (!(o.shape_weight >= 0.0) || !std::isfinite(o.shape_weight))
+    throw_invalid_input("progressive mesh: shape_weight must be finite and >= 0");
+  if (!(o.max_normal_change_deg > 0.0 && o.max_normal_change_deg < 180.0) ||
+      !(o.relaxed_max_normal_change_deg > 0.0 && o.relaxed_max_normal_change_deg < 180.0))
+    throw_invalid_input("progressive mesh: normal-change thresholds must be in (0, 180) degrees");
+  if (!(o.min_triangle_quality >= 0.0 && o.min_triangle_quality < 1.0))
+    throw_invalid_input("progressive mesh: min_triangle_quality must be in [0, 1)");
+  auto check_size = [&](std::size_t n, const char* what) {
+    if (n != 0 && n != mesh.positions.size())
+      throw_invalid_input(mesh.name + ": " + what + " has " + std::to_string(n) + " entries for " +
+                          std::to_string(mesh.positions.size()) + " vertices");
+  };
+  check_size(mesh.normals.size(), "normals");
+  check_size(mesh.colors.size(), "colors");
+  check_size(mesh.texcoords.size(), "texcoords");
+  if (!mesh.hole_faces.empty() && mesh.hole_faces.size() != mesh.faces.size())
+    throw_invalid_input(mesh.name + ": hole_faces has " + std::to_string(mesh.hole_faces.size()) +
+                        " entries for " + std::to_string(mesh.faces.size()) + " faces");
+}
+
+}  // namespace
+
+ProgressiveMeshResult build_progressive_mesh(const Mesh& mesh,
+                                             const ProgressiveMeshOptions& options,
+                                             const Progress& progress) {
+  Stopwatch timer;
+  check_options(options, mesh);
+  detail::require_closed_genus0(mesh);
+  report_progress(progress, "progressive mesh", 0.0);
+  ProgressiveMeshResult result;
+  Simplifier simplifier(mesh, options);
+  simplifier.run(result, progress);
+  result.n_rejected_collapses += simplifier.n_rejected_;
+  result.pm = simplifier.make_progressive_mesh(mesh);
+  report_progress(progress, "progressive mesh", 1.0);
+  result.seconds = timer.seconds();
+  return result;
+}
+
+}  // namespace globe
