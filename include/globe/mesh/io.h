@@ -44,7 +44,7 @@ struct ReadReport {
   Index welded_vertices = 0;        ///< STL: corners merged into existing vertices
   /// Extra per-vertex scalar properties found in a PLY vertex element (anything other than
   /// x y z nx ny nz red green blue [alpha] s t u v texture_u texture_v), by name, #V values each.
-  VertexProperties vertex_properties;
+  VertexProperties vertex_properties = {};
   /// Human-readable notes ("12 quads fan-triangulated", "texture seams: kept the first texcoord
   /// of 40 vertices", ...). Never errors: errors throw.
   std::vector<std::string> notes;
@@ -62,7 +62,7 @@ struct WriteOptions {
   /// PLY only: extra per-vertex float properties to write after the standard ones, by name; each
   /// must have #V values (throws InvalidInput otherwise). Other formats throw InvalidInput when
   /// this is non-empty, rather than dropping data silently.
-  VertexProperties vertex_properties;
+  VertexProperties vertex_properties = {};
   /// Significant digits for ascii coordinates (17 round-trips doubles; 9 round-trips floats).
   int precision = 17;
 };
