@@ -54,12 +54,6 @@ inline int slot_of(const Face& f, Index v) {
   return f[0] == v ? 0 : (f[1] == v ? 1 : 2);
 }
 
-// Aspect ratio in [0, 1]: 1 for an equilateral triangle, 0 for a degenerate one.
-inline double quality(const Vec3& a, const Vec3& b, const Vec3& c, double twice_area) {
-  const double s = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
-  return s > 0.0 ? 2.0 * kSqrt3 * twice_area / s : 0.0;
-}
-
 struct HeapEntry {
   double cost;
   Index vertex;
@@ -74,6 +68,12 @@ struct HeapEntry {
 struct Collapse {
   Index u, v, vl, vr, fl, fr;  // input ids; fl = (v, u, vl), fr = (u, v, vr)
   std::uint8_t rot_l, rot_r;   // left rotations of (vs, vt, vl) / (vt, vs, vr) to input order
+};
+
+struct FanFace {
+  Index f, a, b;  // face f = (u, a, b) in CCW order
+  Vec3 n_old;     // (a - u) x (b - u)
+  double len_old, ab2;
 };
 
 struct Evaluation {
@@ -117,6 +117,7 @@ class Simplifier {
       for (Index v : t) q_[v].add_plane(n, d, area);
     }
     target_.assign(nv, -1);
+    best_cost_.assign(nv, 0.0);
     version_.assign(nv, 0);
     mark_.assign(nv, 0);
     alive_vertices_ = nv;
@@ -156,7 +157,7 @@ class Simplifier {
       const Index u = top.vertex;
       if (top.version != version_[u]) continue;
       const Index v = target_[u];
-      mark_ring(u);
+      prepare_fan(u);
       Evaluation e;
       if (!evaluate(u, v, e)) {
         ++result.n_rejected_collapses;
@@ -256,31 +257,42 @@ class Simplifier {
       if (!vf_[u].empty()) recompute(u);
   }
 
-  // Marks the neighbours of u with a fresh stamp (for the link condition).
-  void mark_ring(Index u) {
+  // Gathers the fan of u (each face as u, a, b in CCW order, with its current normal) and marks
+  // the neighbours of u with a fresh stamp (for the link condition). evaluate() reads both.
+  void prepare_fan(Index u) {
     if (++stamp_ == 0) {
       std::fill(mark_.begin(), mark_.end(), 0);
       stamp_ = 1;
     }
-    for (Index f : vf_[u]) {
-      const Face& t = faces_[f];
-      mark_[t[(slot_of(t, u) + 1) % 3]] = stamp_;
-    }
-  }
-
-  // Legality and cost of the half-edge collapse u -> v; needs mark_ring(u) first.
-  bool evaluate(Index u, Index v, Evaluation& e) const {
-    e.fl = e.fr = -1;
+    fan_.clear();
+    const Vec3& pu = p_[u];
     for (Index f : vf_[u]) {
       const Face& t = faces_[f];
       const int k = slot_of(t, u);
-      const Index a = t[(k + 1) % 3], b = t[(k + 2) % 3];
-      if (a == v) {
-        e.fr = f;
-        e.vr = b;
-      } else if (b == v) {
-        e.fl = f;
-        e.vl = a;
+      FanFace ff;
+      ff.f = f;
+      ff.a = t[(k + 1) % 3];
+      ff.b = t[(k + 2) % 3];
+      const Vec3& pa = p_[ff.a];
+      const Vec3& pb = p_[ff.b];
+      ff.n_old = (pa - pu).cross(pb - pu);
+      ff.len_old = ff.n_old.norm();
+      ff.ab2 = (pa - pb).squaredNorm();
+      mark_[ff.a] = stamp_;
+      fan_.push_back(ff);
+    }
+  }
+
+  // Legality and cost of the half-edge collapse u -> v; needs prepare_fan(u) first.
+  bool evaluate(Index u, Index v, Evaluation& e) const {
+    e.fl = e.fr = -1;
+    for (const FanFace& ff : fan_) {
+      if (ff.a == v) {
+        e.fr = ff.f;
+        e.vr = ff.b;
+      } else if (ff.b == v) {
+        e.fl = ff.f;
+        e.vl = ff.a;
       }
     }
     if (e.fl < 0 || e.fr < 0) return false;
@@ -289,7 +301,7 @@ class Simplifier {
     int common = 0;
     for (Index f : vf_[v]) {
       const Face& t = faces_[f];
-      if (mark_[t[(slot_of(t, v) + 1) % 3]] == stamp_) ++common;
+      if (mark_[t[(slot_of(t, v) + 1) % 3]] == stamp_ && ++common > 2) return false;
     }
     if (common != 2) return false;
 
@@ -298,21 +310,18 @@ class Simplifier {
     double q_min = 1.0;
     const double cos_limit = mode_ == Mode::Strict ? cos_strict_ : cos_relaxed_;
     const double q_limit = mode_ == Mode::Strict ? options_.min_triangle_quality : 1e-9;
-    for (Index f : vf_[u]) {
-      if (f == e.fl || f == e.fr) continue;
-      const Face& t = faces_[f];
-      const int k = slot_of(t, u);
-      const Vec3& pa = p_[t[(k + 1) % 3]];
-      const Vec3& pb = p_[t[(k + 2) % 3]];
-      const Vec3 n_new = (pa - pv).cross(pb - pv);
+    for (const FanFace& ff : fan_) {
+      if (ff.f == e.fl || ff.f == e.fr) continue;
+      const Vec3 da = p_[ff.a] - pv;
+      const Vec3 db = p_[ff.b] - pv;
+      const Vec3 n_new = da.cross(db);
       const double len_new = n_new.norm();
-      const double q = quality(pv, pa, pb, len_new);
+      const double s = da.squaredNorm() + db.squaredNorm() + ff.ab2;
+      const double q = s > 0.0 ? 2.0 * kSqrt3 * len_new / s : 0.0;
       q_min = std::min(q_min, q);
       if (mode_ == Mode::Topology) continue;
       if (q < q_limit) return false;
-      const Vec3 n_old = (pa - pu).cross(pb - pu);
-      const double len_old = n_old.norm();
-      if (len_old > 0.0 && n_old.dot(n_new) < cos_limit * len_old * len_new) return false;
+      if (ff.len_old > 0.0 && ff.n_old.dot(n_new) < cos_limit * ff.len_old * len_new) return false;
     }
     double penalty = 0.0;
     if (alive_vertices_ == 5 && options_.target_vertices == 4) {
@@ -356,13 +365,12 @@ class Simplifier {
   void recompute(Index u) {
     ++version_[u];
     target_[u] = -1;
-    mark_ring(u);
+    prepare_fan(u);
     Evaluation e;
     double best = 0.0;
     Index best_v = -1;
-    for (Index f : vf_[u]) {
-      const Face& t = faces_[f];
-      const Index v = t[(slot_of(t, u) + 1) % 3];
+    for (std::size_t k = 0; k < fan_.size(); ++k) {
+      const Index v = fan_[k].a;
       if (!evaluate(u, v, e)) {
         ++n_rejected_;
         continue;
@@ -374,6 +382,7 @@ class Simplifier {
     }
     if (best_v < 0) return;
     target_[u] = best_v;
+    best_cost_[u] = best;
     heap_.push({best, u, version_[u]});
   }
 
@@ -390,6 +399,11 @@ class Simplifier {
     c.rot_l = static_cast<std::uint8_t>((3 - slot_of(faces_[e.fl], v)) % 3);
     c.rot_r = static_cast<std::uint8_t>((3 - slot_of(faces_[e.fr], u)) % 3);
     records_.push_back(c);
+    u_ring_.clear();
+    for (Index f : vf_[u]) {
+      const Face& t = faces_[f];
+      u_ring_.push_back(t[(slot_of(t, u) + 1) % 3]);
+    }
 
     face_alive_[e.fl] = face_alive_[e.fr] = 0;
     erase_face(vf_[v], e.fl);
@@ -409,13 +423,33 @@ class Simplifier {
     --alive_vertices_;
 
     recompute(v);
-    // Copy the ring first: recompute() reuses the marks.
+    // Copy the ring first: recompute() reuses the fan and the marks.
     ring_.clear();
     for (Index f : vf_[v]) {
       const Face& t = faces_[f];
       ring_.push_back(t[(slot_of(t, v) + 1) % 3]);
     }
-    for (Index w : ring_) recompute(w);
+    for (Index w : ring_) {
+      // A neighbour of v that was not a neighbour of u kept its faces: only its collapse into v
+      // changed (v's quadric and link), unless that was its best, then everything is redone.
+      const bool near_u = std::find(u_ring_.begin(), u_ring_.end(), w) != u_ring_.end();
+      if (near_u || target_[w] == v || target_[w] < 0) {
+        recompute(w);
+        continue;
+      }
+      prepare_fan(w);
+      Evaluation ew;
+      if (!evaluate(w, v, ew)) {
+        ++n_rejected_;
+        continue;
+      }
+      if (ew.cost < best_cost_[w] || (ew.cost == best_cost_[w] && v < target_[w])) {
+        ++version_[w];
+        target_[w] = v;
+        best_cost_[w] = ew.cost;
+        heap_.push({ew.cost, w, version_[w]});
+      }
+    }
   }
 
   const ProgressiveMeshOptions& options_;
@@ -429,7 +463,9 @@ class Simplifier {
   std::vector<std::uint32_t> mark_;
   std::uint32_t stamp_ = 0;
   std::priority_queue<HeapEntry> heap_;
-  std::vector<Index> ring_;
+  std::vector<Index> ring_, u_ring_;
+  std::vector<double> best_cost_;
+  std::vector<FanFace> fan_;
   std::vector<Collapse> records_;
   Index alive_vertices_ = 0;
   Mode mode_ = Mode::Strict;

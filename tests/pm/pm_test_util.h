@@ -10,7 +10,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -24,41 +23,46 @@ namespace globe::test {
 /// V - E + F = 2 and valence >= 3 everywhere; otherwise the first problem found.
 inline std::string closed_genus0_problem(const std::vector<Face>& faces, Index nf, Index nv) {
   if (nv < 4 || nf != 2 * nv - 4) return "F != 2V - 4 or V < 4";
-  std::vector<std::uint64_t> edges;
-  edges.reserve(3 * static_cast<std::size_t>(nf));
-  std::vector<std::vector<std::pair<Index, Index>>> fan(nv);
+  // fan of v: the (b, c) of every face (v, b, c), in CSR form.
+  std::vector<Index> start(nv + 1, 0);
+  for (Index f = 0; f < nf; ++f)
+    for (Index v : faces[f]) {
+      if (v < 0 || v >= nv) return "index out of range in face " + std::to_string(f);
+      ++start[v + 1];
+    }
+  for (Index v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<std::pair<Index, Index>> fan(start[nv]);
+  std::vector<Index> fill(start.begin(), start.end() - 1);
   for (Index f = 0; f < nf; ++f) {
     const Face& t = faces[f];
-    for (int k = 0; k < 3; ++k) {
-      const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
-      if (a < 0 || a >= nv) return "index out of range in face " + std::to_string(f);
-      if (a == b) return "degenerate face " + std::to_string(f);
-      edges.push_back((static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b));
-      fan[a].push_back({b, c});
-    }
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return "degenerate face " + std::to_string(f);
+    for (int k = 0; k < 3; ++k) fan[fill[t[k]]++] = {t[(k + 1) % 3], t[(k + 2) % 3]};
   }
-  std::sort(edges.begin(), edges.end());
-  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end())
-    return "a directed edge is used twice (non-manifold or flipped face)";
-  for (std::uint64_t e : edges) {
-    const std::uint64_t rev = (e << 32) | (e >> 32);
-    if (!std::binary_search(edges.begin(), edges.end(), rev)) return "boundary edge";
-  }
+  auto out_count = [&](Index a, Index b) {  // faces with the directed edge a -> b
+    int n = 0;
+    for (Index i = start[a]; i < start[a + 1]; ++i) n += fan[i].first == b;
+    return n;
+  };
   for (Index v = 0; v < nv; ++v) {
-    const auto& p = fan[v];
-    if (p.size() < 3) return "vertex " + std::to_string(v) + " has valence < 3";
+    const Index deg = start[v + 1] - start[v];
+    if (deg < 3) return "vertex " + std::to_string(v) + " has valence < 3";
+    for (Index i = start[v]; i < start[v + 1]; ++i) {
+      if (out_count(v, fan[i].first) != 1)
+        return "a directed edge is used twice (non-manifold or flipped face)";
+      if (out_count(fan[i].first, v) != 1) return "boundary or non-manifold edge";
+    }
     // Single fan: following b -> c from the first pair returns after exactly deg steps.
-    std::map<Index, Index> next;
-    for (const auto& [b, c] : p) next[b] = c;
-    Index x = p[0].first;
-    std::size_t steps = 0;
+    const Index first = fan[start[v]].first;
+    Index x = first, steps = 0;
     do {
-      auto it = next.find(x);
-      if (it == next.end()) return "open fan at vertex " + std::to_string(v);
-      x = it->second;
+      Index next = -1;
+      for (Index i = start[v]; i < start[v + 1]; ++i)
+        if (fan[i].first == x) next = fan[i].second;
+      if (next < 0) return "open fan at vertex " + std::to_string(v);
+      x = next;
       ++steps;
-    } while (x != p[0].first && steps <= p.size());
-    if (steps != p.size()) return "vertex " + std::to_string(v) + " is non-manifold";
+    } while (x != first && steps <= deg);
+    if (steps != deg) return "vertex " + std::to_string(v) + " is non-manifold";
   }
   std::vector<Index> parent(nv);
   std::iota(parent.begin(), parent.end(), 0);
