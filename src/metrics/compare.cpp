@@ -1,0 +1,199 @@
+#include "globe/metrics/compare.h"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "globe/core/error.h"
+#include "globe/core/timer.h"
+
+namespace globe {
+namespace {
+
+using Kernel = CGAL::Simple_cartesian<double>;
+using Point = Kernel::Point_3;
+using Triangle = Kernel::Triangle_3;
+using TriangleIt = std::vector<Triangle>::const_iterator;
+using Primitive = CGAL::AABB_triangle_primitive<Kernel, TriangleIt>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+
+// splitmix64: tiny, fast, and good enough to place samples inside triangles.
+struct SplitMix {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+};
+
+void check_faces(const Mesh& m, const char* role) {
+  const auto nv = static_cast<std::size_t>(m.n_vertices());
+  for (std::size_t f = 0; f < m.faces.size(); ++f)
+    for (Index v : m.faces[f])
+      if (v < 0 || static_cast<std::size_t>(v) >= nv)
+        throw_invalid_input(std::string(role) + " '" + m.name + "': face " + std::to_string(f) +
+                            " has vertex index " + std::to_string(v) + " outside [0, " +
+                            std::to_string(nv) + ")");
+}
+
+}  // namespace
+
+SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOptions& options,
+                                 const Progress& progress) {
+  if (options.samples < 1)
+    throw_invalid_input("compare: samples must be at least 1 (got " +
+                        std::to_string(options.samples) + ")");
+  check_faces(x, "mesh");
+  check_faces(y, "mesh");
+
+  // Target surface Y: skip exactly degenerate faces (their points lie on neighbouring faces).
+  std::vector<Triangle> triangles;
+  triangles.reserve(y.faces.size());
+  for (Index f = 0; f < y.n_faces(); ++f) {
+    if (face_area(y, f) <= 0.0) continue;
+    const Face& t = y.faces[f];
+    auto p = [&](int k) {
+      const Vec3& v = y.positions[t[k]];
+      return Point(v.x(), v.y(), v.z());
+    };
+    triangles.emplace_back(p(0), p(1), p(2));
+  }
+  if (triangles.empty())
+    throw_invalid_input("compare: mesh '" + y.name + "' has no face of positive area");
+
+  // Per-face sample counts by cumulative rounding of the area share: exact total, stratified.
+  const Index nf = x.n_faces();
+  std::vector<double> area(nf);
+  double total = 0.0;
+  for (Index f = 0; f < nf; ++f) total += (area[f] = face_area(x, f));
+  if (!(total > 0.0))
+    throw_invalid_input("compare: mesh '" + x.name + "' has no face of positive area");
+  std::vector<std::int64_t> first(nf + 1, 0);  // first sample index of each face
+  {
+    double cum = 0.0;
+    const auto n = static_cast<double>(options.samples);
+    for (Index f = 0; f < nf; ++f) {
+      cum += area[f];
+      first[f + 1] = std::min<std::int64_t>(options.samples,
+                                            static_cast<std::int64_t>(std::floor(n * cum / total)));
+    }
+    first[nf] = options.samples;
+  }
+
+  Tree tree(triangles.begin(), triangles.end());
+  tree.accelerate_distance_queries();
+  // One query before going parallel builds the lazy search structures on this thread.
+  (void)tree.closest_point(triangles.front().vertex(0));
+
+  // Fixed blocks of consecutive faces (independent of the thread count) → deterministic sums.
+  constexpr std::int64_t kBlockSamples = 4096;
+  std::vector<Index> block_begin{0};
+  for (Index f = 0; f < nf; ++f)
+    if (first[f + 1] - first[block_begin.back()] >= kBlockSamples) block_begin.push_back(f + 1);
+  if (block_begin.back() != nf) block_begin.push_back(nf);
+  const std::size_t nblocks = block_begin.size() - 1;
+  std::vector<double> block_sq(nblocks, 0.0), block_sum(nblocks, 0.0), block_max(nblocks, 0.0);
+
+  auto run_block = [&](std::size_t b) {
+    double sq = 0.0, sum = 0.0, mx = 0.0;
+    bool have_hint = false;
+    Point hint;
+    for (Index f = block_begin[b]; f < block_begin[b + 1]; ++f) {
+      const std::int64_t count = first[f + 1] - first[f];
+      if (count <= 0) continue;
+      const Face& t = x.faces[f];
+      const Vec3& a = x.positions[t[0]];
+      const Vec3 e1 = x.positions[t[1]] - a, e2 = x.positions[t[2]] - a;
+      SplitMix rng{options.seed * 0xD1B54A32D192ED03ull ^
+                   (static_cast<std::uint64_t>(f) + 1) * 0x9E3779B97F4A7C15ull};
+      for (std::int64_t k = 0; k < count; ++k) {
+        double r1 = rng.uniform(), r2 = rng.uniform();
+        if (r1 + r2 > 1.0) {  // fold the unit square onto the triangle: area-uniform
+          r1 = 1.0 - r1;
+          r2 = 1.0 - r2;
+        }
+        const Vec3 s = a + r1 * e1 + r2 * e2;
+        const Point q(s.x(), s.y(), s.z());
+        // The previous sample's closest point is a good hint: it bounds the search radius.
+        const Point c = have_hint ? tree.closest_point(q, hint) : tree.closest_point(q);
+        hint = c;
+        have_hint = true;
+        const double d2 = CGAL::squared_distance(q, c);
+        const double d = std::sqrt(d2);
+        sq += d2;
+        sum += d;
+        mx = std::max(mx, d);
+      }
+    }
+    block_sq[b] = sq;
+    block_sum[b] = sum;
+    block_max[b] = mx;
+  };
+
+  // A few parallel rounds so that progress is reported (and cancellation honoured) from this
+  // thread only.
+  constexpr std::size_t kRounds = 20;
+  for (std::size_t r = 0; r < kRounds; ++r) {
+    const std::size_t lo = nblocks * r / kRounds, hi = nblocks * (r + 1) / kRounds;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(lo, hi, 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t b = range.begin(); b != range.end(); ++b) run_block(b);
+                      });
+    report_progress(progress, "surface distance", static_cast<double>(r + 1) / kRounds);
+  }
+
+  double sq = 0.0, sum = 0.0, mx = 0.0;
+  for (std::size_t b = 0; b < nblocks; ++b) {
+    sq += block_sq[b];
+    sum += block_sum[b];
+    mx = std::max(mx, block_max[b]);
+  }
+  SurfaceDistance out;
+  out.samples = options.samples;
+  out.rms = std::sqrt(sq / static_cast<double>(options.samples));
+  out.mean = sum / static_cast<double>(options.samples);
+  out.max = mx;
+  return out;
+}
+
+CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions& options,
+                             const Progress& progress) {
+  Stopwatch watch;
+  auto half = [&](double offset) -> Progress {
+    if (!progress) return {};
+    return [&progress, offset](std::string_view, double fraction) {
+      return progress("compare", offset + 0.5 * fraction);
+    };
+  };
+  const SurfaceDistance ab = surface_distance(a, b, options, half(0.0));
+  const SurfaceDistance ba = surface_distance(b, a, options, half(0.5));
+  CompareResult r;
+  r.rms_a_to_b = ab.rms;
+  r.rms_b_to_a = ba.rms;
+  r.rms_symmetric = std::sqrt(0.5 * (ab.rms * ab.rms + ba.rms * ba.rms));
+  r.hausdorff_a_to_b = ab.max;
+  r.hausdorff_b_to_a = ba.max;
+  r.hausdorff = std::max(ab.max, ba.max);
+  r.mean_a_to_b = ab.mean;
+  r.mean_b_to_a = ba.mean;
+  r.bbox_diagonal = bbox_diagonal(a);
+  r.psnr_db = r.rms_symmetric > 0.0 ? 20.0 * std::log10(r.bbox_diagonal / r.rms_symmetric)
+                                    : std::numeric_limits<double>::infinity();
+  r.samples = options.samples;
+  r.seconds = watch.seconds();
+  return r;
+}
+
+}  // namespace globe
