@@ -68,7 +68,7 @@ SphereOptimizeResult optimize_sphere_map(const Mesh& mesh, std::vector<Vec3>& sp
                                 options.seed);
   detail::RelaxProblem pr;
   pr.faces = &mesh.faces;
-  pr.vertex_faces = vf;
+  pr.vertex_faces = [&vf](Index v) { return std::span<const Index>(vf[v]); };
   pr.positions = pos.data();
   pr.sphere = sphere_points.data();
   pr.face_weight = weight.data();

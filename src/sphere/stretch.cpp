@@ -73,13 +73,20 @@ void evaluate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVer
   const double smin2 = 2.0 * d * d / (s + disc);
   double plain, reg, linf;
   const double half_p = 0.5 * o.regularizer_power;
+  // x^(p/2) by multiplication for the usual integer exponents (pow dominated the profile).
+  auto power = [&](double x) {
+    if (half_p == 3.0) return x * x * x;
+    if (half_p == 2.0) return x * x;
+    if (half_p == 1.0) return x;
+    return std::pow(x, half_p);
+  };
   if (o.direction == StretchDirection::SphereToSurface) {
     plain = am * 0.5 * s;
-    reg = o.regularizer_epsilon > 0.0 ? o.regularizer_epsilon * am * std::pow(smin2, -half_p) : 0.0;
+    reg = o.regularizer_epsilon > 0.0 ? o.regularizer_epsilon * am / power(smin2) : 0.0;
     linf = std::sqrt(smax2);
   } else {
     plain = as * 0.5 * s / (d * d);
-    reg = o.regularizer_epsilon > 0.0 ? o.regularizer_epsilon * as * std::pow(smax2, half_p) : 0.0;
+    reg = o.regularizer_epsilon > 0.0 ? o.regularizer_epsilon * as * power(smax2) : 0.0;
     linf = 1.0 / std::sqrt(smin2);
   }
   acc.plain += plain;

@@ -218,15 +218,10 @@ VertexRelaxer::Outcome VertexRelaxer::line_search(const Vec3& p) {
   return out;
 }
 
-Vec3 kernel_point(std::span<const Vec3> ring, const Vec3& hint, const Vec3& hint_direction) {
-  const std::size_t k = ring.size();
-  auto feasible = [&](const Vec3& p) {
-    for (std::size_t i = 0; i < k; ++i)
-      if (!is_positive_spherical_triangle(p, ring[i], ring[(i + 1) % k])) return false;
-    return true;
-  };
+Vec3 kernel_point(const VertexRelaxer& star, const Vec3& hint, const Vec3& hint_direction) {
+  auto feasible = [&](const Vec3& p) { return star.feasible(p); };
   Vec3 c = Vec3::Zero();
-  for (const Vec3& r : ring) c += r;
+  for (const StarFace& f : star.star()) c += f.sb;
   const bool has_c = c.norm() > 1e-12;
   if (has_c) {
     c.normalize();
@@ -234,8 +229,8 @@ Vec3 kernel_point(std::span<const Vec3> ring, const Vec3& hint, const Vec3& hint
   }
   // Fallback: a point near the hint, stepping into the kernel along the hint direction.
   double r2 = kInf;
-  for (const Vec3& r : ring) {
-    const double d2 = (r - hint).squaredNorm();
+  for (const StarFace& f : star.star()) {
+    const double d2 = (f.sb - hint).squaredNorm();
     if (d2 > 1e-24) r2 = std::min(r2, d2);
   }
   double eta = std::isfinite(r2) ? 0.5 * std::sqrt(r2) : 0.1;
@@ -247,7 +242,7 @@ Vec3 kernel_point(std::span<const Vec3> ring, const Vec3& hint, const Vec3& hint
   }
   if (!found) return Vec3::Zero();
   if (!has_c) return f;
-  // Kernel is convex: the feasible part of the arc f → c is an interval starting at f.
+  // The kernel is convex: the feasible part of the arc f → c is an interval starting at f.
   double lo = 0.0, hi = 1.0;
   for (int i = 0; i < 40; ++i) {
     const double mid = 0.5 * (lo + hi);
@@ -287,14 +282,14 @@ RelaxStats relax_vertices(const RelaxProblem& pr, VertexRelaxer& relaxer,
     }
     prio[v] = 0.0;
     ++stats.visits;
-    relaxer.gather(v, pr.vertex_faces[v], faces, pr.positions, pr.sphere, pr.face_weight);
+    relaxer.gather(v, pr.vertex_faces(v), faces, pr.positions, pr.sphere, pr.face_weight);
     const auto o = relaxer.optimize(pr.sphere[v]);
     if (!o.moved) continue;
     ++stats.moves;
     pr.sphere[v] = o.point;
     const double delta = (o.energy_before - o.energy_after) / std::max(o.energy_before, 1e-300);
     push(v, prio[v] + delta);
-    for (Index f : pr.vertex_faces[v]) {
+    for (Index f : pr.vertex_faces(v)) {
       for (Index u : faces[f]) {
         if (u == v) continue;
         // Each neighbour appears in two faces of the star: half the change per face.

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <span>
 #include <vector>
@@ -59,16 +60,17 @@ class VertexRelaxer {
   std::vector<StarFace> star_;
 };
 
-/// Point strictly inside the kernel of the spherical polygon `ring` (CCW unit vectors, ≥ 3), or
-/// a zero vector if none was found. `hint` (unit) is a known point of the kernel's closure whose
-/// neighbourhood in direction `hint_direction` (tangent) is inside the kernel, used as fallback.
-Vec3 kernel_point(std::span<const Vec3> ring, const Vec3& hint, const Vec3& hint_direction);
+/// Point strictly inside the kernel of the gathered star (every star triangle positive), or a
+/// zero vector if none was found. Tries the normalized centroid of the ring first; otherwise
+/// `hint` (unit), a point of the kernel's closure whose neighbourhood in the tangent direction
+/// `hint_direction` is inside the kernel, then bisects from there toward the centroid.
+Vec3 kernel_point(const VertexRelaxer& star, const Vec3& hint, const Vec3& hint_direction);
 
 /// Priority-queue driven relaxation of vertices [0, n_vertices) of a mesh given by faces and
 /// per-vertex incident face lists. Used by optimize_sphere_map and the coarse-to-fine stage.
 struct RelaxProblem {
   const std::vector<Face>* faces = nullptr;
-  std::span<const std::vector<Index>> vertex_faces;  // incident faces per vertex (unordered)
+  std::function<std::span<const Index>(Index)> vertex_faces;  // incident faces (unordered)
   const Vec3* positions = nullptr;                   // scaled mesh positions
   Vec3* sphere = nullptr;                            // in/out
   const double* face_weight = nullptr;

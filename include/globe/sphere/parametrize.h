@@ -1,0 +1,94 @@
+// Spherical parametrization M → S (paper §3.5): a stretch-minimizing embedding of a closed genus-0
+// mesh on the unit sphere, computed coarse-to-fine over its progressive mesh.
+//
+//   base tetrahedron → regular tetrahedron on S
+//   for each vsplit: place the new vertex strictly inside the kernel of its ring's spherical
+//     polygon, then optimize it and its ring (optimize.h: every move stays in the 1-ring kernel);
+//     each time #V grew by `global_growth`, relax all vertices by a priority queue on change
+//   relax all vertices to the final threshold; rotate to the canonical orientation
+//
+// Invariant: the map is an embedding after every step (det[a, b, c] > 0 for every face).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "globe/core/progress.h"
+#include "globe/mesh/mesh.h"
+#include "globe/pm/progressive_mesh.h"
+#include "globe/sphere/optimize.h"
+
+namespace globe {
+
+struct SphereParamOptions {
+  /// Time/quality trade-off 0..5 (docs/sphere.md):
+  ///  0: new vertex + ring once; global relaxations every ×4 growth, threshold 1e-2.
+  ///  1: ring optimized once; every ×2, threshold 3e-3.
+  ///  2 (default): ring twice; every ×2, threshold 1e-3; final threshold 1e-4.
+  ///  3: as 2 with global relaxations every ×1.5 and final threshold 3e-5.
+  ///  4: as 3, every ×1.3, 2 Newton iterations per visit, final threshold 1e-5.
+  ///  5: as 4, finer integration (pieces ≤ 0.05), final threshold 3e-6.
+  int effort = 2;
+  /// Worker threads (0 = all cores). Results do not depend on it.
+  int threads = 0;
+  /// Seed for randomized choices (PaperLineSearch directions).
+  std::uint64_t seed = 1;
+  /// Vertex move method; PaperLineSearch reproduces the paper's optimizer.
+  VertexOptimizer method = VertexOptimizer::Newton;
+  /// Stretch metric; its direction must be SphereToSurface for M → S.
+  StretchOptions stretch = {};
+  /// Options of the progressive mesh built first (ignored if a PM is passed).
+  ProgressiveMeshOptions pm = {};
+  /// Rotate the result into the canonical orientation (see canonical_rotation()).
+  bool canonical_orientation = true;
+
+  // Advanced overrides of the effort schedule (0 or -1 = take the value from `effort`).
+  /// Global relaxation each time #V has grown by this factor (> 1).
+  double global_growth = 0.0;
+  /// Priority-queue stop threshold (relative star-energy change) of intermediate relaxations.
+  double global_threshold = 0.0;
+  /// Stop threshold of the final relaxation.
+  double final_threshold = 0.0;
+  /// Passes over the ring of each inserted vertex.
+  int local_rounds = -1;
+  /// Newton iterations per vertex visit.
+  int newton_iterations = 0;
+};
+
+struct SphereParamResult {
+  /// #V unit vectors, one per input vertex, in input order.
+  std::vector<Vec3> sphere_points;
+  double stretch_efficiency = 0.0;  ///< S → M, without regularizer (stretch.h)
+  double rms_stretch = 0.0;
+  double linf_stretch = 0.0;
+  Index flipped_triangles = 0;  ///< always 0 for a successful run
+  double min_spherical_area = 0.0;
+  double spherical_area = 0.0;     ///< 4π for an embedding
+  std::int64_t vertex_visits = 0;  ///< single-vertex optimizations performed
+  int global_relaxations = 0;      ///< full priority-queue passes
+  bool converged = true;           ///< false if a visit cap stopped a pass early
+  double seconds_pm = 0.0;         ///< building the progressive mesh
+  double seconds_param = 0.0;      ///< coarse-to-fine optimization
+  double seconds_total = 0.0;
+  int threads = 1;  ///< threads used
+};
+
+/// Parametrizes a closed genus-0 manifold triangle mesh onto the unit sphere. Builds the
+/// progressive mesh first (progress stage "pm"), then runs stage "param" (fraction = vertices
+/// inserted / total). Throws globe::Error(InvalidInput) for a mesh that is not closed genus-0
+/// manifold (from build_progressive_mesh) or bad options, "cancelled" if progress returns false.
+SphereParamResult parametrize_sphere(const Mesh& mesh, const SphereParamOptions& options = {},
+                                     const Progress& progress = {});
+
+/// The same from an already built progressive mesh of `mesh` (seconds_pm = 0).
+SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm,
+                                     const SphereParamOptions& options = {},
+                                     const Progress& progress = {});
+
+/// Canonical orientation: the rotation R (det +1) minimizing Σ_v A_v |R s_v − (x_v − x̄)/ρ|²
+/// (A_v the vertex area, x̄ the area-weighted centroid, ρ a scale), i.e. the sphere is turned to
+/// best match the directions of the centred surface (orthogonal Procrustes, via SVD). Returns R;
+/// apply it as s ↦ R s.
+Mat3 canonical_rotation(const Mesh& mesh, const std::vector<Vec3>& sphere_points);
+
+}  // namespace globe

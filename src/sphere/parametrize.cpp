@@ -1,0 +1,230 @@
+#include "globe/sphere/parametrize.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <thread>
+
+#include "globe/core/error.h"
+#include "globe/core/timer.h"
+#include "sphere/detail/relax.h"
+
+namespace globe {
+namespace {
+
+struct Schedule {
+  int local_rounds;         // passes over the new vertex's ring after each insertion
+  double growth;            // global relaxation each time #V grew by this factor
+  double global_threshold;  // priority-queue threshold of intermediate global relaxations
+  double final_threshold;   // ... of the final one
+  int newton_iterations;    // Newton iterations per vertex visit
+  double piece_chord;       // integration accuracy
+};
+
+Schedule schedule_for(int effort) {
+  switch (effort) {
+    case 0:
+      return {1, 4.0, 1e-2, 3e-3, 1, 0.3};
+    case 1:
+      return {1, 2.0, 3e-3, 1e-3, 1, 0.25};
+    case 2:
+      return {2, 2.0, 1e-3, 1e-4, 1, 0.2};
+    case 3:
+      return {2, 1.5, 1e-3, 3e-5, 1, 0.15};
+    case 4:
+      return {3, 1.3, 3e-4, 1e-5, 2, 0.1};
+    default:
+      return {3, 1.3, 1e-4, 3e-6, 2, 0.1};
+  }
+}
+
+Vec3 tangent_toward(const Vec3& s, const Vec3& q) {
+  const Vec3 t = q - q.dot(s) * s;
+  const double n = t.norm();
+  return n > 0.0 ? Vec3(t / n) : Vec3::Zero();
+}
+
+}  // namespace
+
+Mat3 canonical_rotation(const Mesh& mesh, const std::vector<Vec3>& sphere_points) {
+  const std::size_t nv = mesh.positions.size();
+  std::vector<double> va(nv, 0.0);
+  Vec3 centroid = Vec3::Zero();
+  double total = 0.0;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    const double a = face_area(mesh, static_cast<Index>(f)) / 3.0;
+    for (Index c : mesh.faces[f]) {
+      va[c] += a;
+      centroid += a * mesh.positions[c];
+      total += a;
+    }
+  }
+  if (!(total > 0.0)) return Mat3::Identity();
+  centroid /= total;
+  Mat3 m = Mat3::Zero();
+  for (std::size_t v = 0; v < nv; ++v)
+    m += va[v] * (mesh.positions[v] - centroid) * sphere_points[v].transpose();
+  Eigen::JacobiSVD<Mat3> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 d = Mat3::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) d(2, 2) = -1.0;
+  return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
+SphereParamResult parametrize_sphere(const Mesh& mesh, const SphereParamOptions& options,
+                                     const Progress& progress) {
+  Stopwatch watch;
+  const ProgressiveMeshResult pmr =
+      build_progressive_mesh(mesh, options.pm, [&](std::string_view, double fraction) {
+        if (!progress) return true;
+        return progress("pm", fraction);
+      });
+  SphereParamResult r = parametrize_sphere(mesh, pmr.pm, options, progress);
+  r.seconds_pm = pmr.seconds > 0.0 ? pmr.seconds : watch.seconds() - r.seconds_param;
+  r.seconds_total = watch.seconds();
+  return r;
+}
+
+SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm,
+                                     const SphereParamOptions& options, const Progress& progress) {
+  Stopwatch watch;
+  const std::string name = mesh.name.empty() ? std::string("mesh") : mesh.name;
+  if (options.effort < 0 || options.effort > 5)
+    throw_invalid_input(name + ": effort " + std::to_string(options.effort) +
+                        " is out of range; use 0..5");
+  if (options.threads < 0) throw_invalid_input(name + ": threads must be >= 0 (0 = all cores)");
+  if (options.stretch.direction != StretchDirection::SphereToSurface)
+    throw_invalid_input(name +
+                        ": parametrize_sphere optimizes S -> M stretch; set "
+                        "stretch.direction = SphereToSurface");
+  const Index n_total = pm.n_vertices();
+  if (n_total != mesh.n_vertices() || pm.n_faces() != mesh.n_faces() || pm.n_base_vertices() != 4)
+    throw_invalid_input(name + ": the progressive mesh (" + std::to_string(n_total) +
+                        " vertices) does not belong to this mesh (" +
+                        std::to_string(mesh.n_vertices()) + " vertices)");
+  Schedule sch = schedule_for(options.effort);
+  if (options.global_growth > 1.0) sch.growth = options.global_growth;
+  if (options.global_threshold > 0.0) sch.global_threshold = options.global_threshold;
+  if (options.final_threshold > 0.0) sch.final_threshold = options.final_threshold;
+  if (options.local_rounds >= 0) sch.local_rounds = options.local_rounds;
+  if (options.newton_iterations > 0) sch.newton_iterations = options.newton_iterations;
+  StretchOptions stretch = options.stretch;
+  // The optimization integrates more coarsely than the final measurement (which uses
+  // options.stretch as given): the difference is a few per mille on large pieces only.
+  stretch.max_piece_chord = std::max(stretch.max_piece_chord, sch.piece_chord);
+  stretch.max_subdivision_levels = std::min(stretch.max_subdivision_levels, 3);
+
+  const double area = surface_area(mesh);
+  if (!(area > 0.0) || !std::isfinite(area))
+    throw_invalid_input(name + ": the surface has no area");
+  const double scale = std::sqrt(kFourPi / area);
+
+  // Flat arrays in PM numbering.
+  std::vector<Vec3> pos(n_total);
+  for (Index v = 0; v < 4; ++v) pos[v] = scale * pm.base.positions[v];
+  for (std::size_t i = 0; i < pm.vsplits.size(); ++i) pos[4 + i] = scale * pm.vsplits[i].position;
+  const std::vector<double> input_weight = stretch_face_weights(mesh, stretch);
+  std::vector<double> weight(pm.n_faces(), 1.0);
+  for (Index f = 0; f < pm.n_faces(); ++f) weight[f] = input_weight[pm.face_to_input[f]];
+  std::vector<Vec3> sph(n_total, Vec3::Zero());
+
+  PmRefiner ref(pm);
+  // Base tetrahedron → regular tetrahedron, reflected if needed so its faces are positive.
+  const Vec3 tet[4] = {Vec3(1, 1, 1).normalized(), Vec3(1, -1, -1).normalized(),
+                       Vec3(-1, 1, -1).normalized(), Vec3(-1, -1, 1).normalized()};
+  for (Index v = 0; v < 4; ++v) sph[v] = tet[v];
+  {
+    const Face& f0 = ref.faces()[0];
+    if (sph[f0[0]].dot(sph[f0[1]].cross(sph[f0[2]])) < 0.0) std::swap(sph[0], sph[1]);
+    for (Index f = 0; f < 4; ++f) {
+      const Face& t = ref.faces()[f];
+      if (!is_positive_spherical_triangle(sph[t[0]], sph[t[1]], sph[t[2]]))
+        throw_numerical_error(name + ": base tetrahedron of the progressive mesh is inconsistent");
+    }
+  }
+
+  detail::VertexRelaxer relaxer(stretch, options.method, 4, options.seed);
+  detail::RelaxProblem prob;
+  prob.faces = &ref.faces();
+  prob.vertex_faces = [&ref](Index v) { return ref.vertex_faces(v); };
+  prob.positions = pos.data();
+  prob.sphere = sph.data();
+  prob.face_weight = weight.data();
+
+  SphereParamResult r;
+  auto optimize_one = [&](Index v) {
+    relaxer.gather(v, ref.vertex_faces(v), ref.faces(), pos.data(), sph.data(), weight.data());
+    const auto o = relaxer.optimize(sph[v], sch.newton_iterations);
+    ++r.vertex_visits;
+    if (o.moved) sph[v] = o.point;
+  };
+  auto global = [&](double threshold) {
+    prob.n_vertices = ref.n_vertices();
+    const auto st = detail::relax_vertices(prob, relaxer, {}, threshold,
+                                           static_cast<std::int64_t>(40) * prob.n_vertices + 100);
+    r.vertex_visits += st.visits;
+    r.converged = r.converged && st.converged;
+    ++r.global_relaxations;
+  };
+
+  global(sch.global_threshold);
+  double next_global = 4.0 * sch.growth;
+  std::vector<Index> nbrs;
+  const std::size_t n_splits = pm.vsplits.size();
+  report_progress(progress, "param", 0.0);
+  for (std::size_t i = 0; i < n_splits; ++i) {
+    ref.refine();
+    const Index vt = ref.n_vertices() - 1;
+    const Vsplit& vs = pm.vsplits[i];
+    const Vec3& s = sph[vs.vs];
+    Vec3 dir = s.cross(tangent_toward(s, sph[vs.vr]) - tangent_toward(s, sph[vs.vl]));
+    if (dir.norm() < 1e-12) dir = -(tangent_toward(s, sph[vs.vr]) + tangent_toward(s, sph[vs.vl]));
+    if (dir.norm() > 0.0) dir.normalize();
+    relaxer.gather(vt, ref.vertex_faces(vt), ref.faces(), pos.data(), sph.data(), weight.data());
+    const Vec3 p = detail::kernel_point(relaxer, s, dir);
+    if (p.squaredNorm() == 0.0)
+      throw_numerical_error(name + ": no point found in the kernel of vertex split " +
+                            std::to_string(i) + " (please report this mesh)");
+    sph[vt] = p;
+    // Optimize the new vertex and its ring.
+    nbrs.clear();
+    for (Index f : ref.vertex_faces(vt))
+      for (Index u : ref.faces()[f])
+        if (u != vt) nbrs.push_back(u);
+    std::sort(nbrs.begin(), nbrs.end());
+    nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
+    optimize_one(vt);
+    for (int round = 0; round < sch.local_rounds; ++round) {
+      for (Index u : nbrs) optimize_one(u);
+      optimize_one(vt);
+    }
+    if (ref.n_vertices() >= next_global && ref.n_vertices() < n_total) {
+      global(sch.global_threshold);
+      next_global *= sch.growth;
+    }
+    if ((i & 255) == 0) report_progress(progress, "param", double(i) / double(n_splits));
+  }
+  global(sch.final_threshold);
+  report_progress(progress, "param", 1.0);
+
+  r.sphere_points.assign(n_total, Vec3::Zero());
+  for (Index v = 0; v < n_total; ++v) r.sphere_points[pm.vertex_to_input[v]] = sph[v];
+  if (options.canonical_orientation) {
+    const Mat3 rot = canonical_rotation(mesh, r.sphere_points);
+    for (Vec3& q : r.sphere_points) q = (rot * q).normalized();
+  }
+  StretchOptions measure = options.stretch;
+  const StretchResult m = measure_stretch(mesh, r.sphere_points, measure);
+  r.stretch_efficiency = m.stretch_efficiency;
+  r.rms_stretch = m.rms_stretch;
+  r.linf_stretch = m.linf_stretch;
+  r.flipped_triangles = m.flipped_triangles;
+  r.min_spherical_area = m.min_spherical_area;
+  r.spherical_area = m.spherical_area;
+  r.threads = 1;
+  r.seconds_param = watch.seconds();
+  r.seconds_total = r.seconds_param;
+  return r;
+}
+
+}  // namespace globe
