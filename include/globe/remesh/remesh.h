@@ -1,0 +1,93 @@
+// Spherical remeshing (paper §4–§5): compose the surface parametrization M → S with a domain map
+// D → S and the unfolding D → I to get a geometry image — a completely regular grid of surface
+// samples — and the watertight remesh it encodes, with the paper's Table 3 quality numbers.
+//   for each grid sample: domain point → D → S → containing spherical triangle of S (locate.h)
+//     → barycentrics through the inverse gnomonic map → surface point (+ normal, color, uv)
+//   weld grid duplicates (DomainGrid::unique_id), triangles as the domain dictates, cube and
+//   flat-octa quads split along the shorter diagonal on the sampled surface.
+// The remesh of a closed input is a closed genus-0 2-manifold; samples in hole faces are invalid
+// and the faces touching them are dropped.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "globe/core/progress.h"
+#include "globe/domain/domain_map.h"
+#include "globe/gim/domain_grid.h"
+#include "globe/mesh/mesh.h"
+#include "globe/metrics/compare.h"
+#include "globe/metrics/stretch_dm.h"
+#include "globe/remesh/sample.h"
+
+namespace globe {
+
+/// The remesh encoded by a sampled grid.
+struct GridRemesh {
+  /// One vertex per unique valid domain sample (first grid duplicate's values), with the
+  /// resampled normals / colors / texcoords when the samples have them.
+  Mesh mesh;
+  /// #S: remesh vertex of each grid sample (-1 for invalid samples).
+  std::vector<Index> sample_to_vertex;
+  /// The remesh faces in grid sample indices (before welding): domain triangles of D → M.
+  std::vector<Face> sample_faces;
+  Index dropped_faces = 0;  ///< faces with an invalid corner (in hole faces)
+};
+
+/// Welds and triangulates `samples` (one per grid sample) over `grid`. Cube and flat-octa quads
+/// are split along the diagonal that is shorter between the sampled surface points. Throws
+/// globe::Error(InvalidInput) if the sample count is not grid.n_samples().
+GridRemesh build_remesh(const DomainGrid& grid, const SurfaceSamples& samples);
+
+/// Domain points for measuring D → M stretch: the polyhedron points for tetra, octa and cube;
+/// for the flat octahedron, whose metric is that of the unfolded square, the image position
+/// (i, j, 0) / (2n). (A_D is then the polyhedron's area, or the square's.)
+std::vector<Vec3> stretch_domain_points(const DomainGrid& grid);
+
+struct RemeshOptions {
+  DomainType domain = DomainType::Octahedron;  ///< tetra, octa, cube or flat-octa
+  int n = 128;             ///< tessellation: n + 1 samples per domain edge (1 ≤ n ≤ 4096)
+  DomainMapOptions map;    ///< D → S map (optimized by default)
+  SampleOptions sample;    ///< resampled channels, locator resolution
+  bool metrics = true;     ///< compute PSNR / rms / Hausdorff against the input (costs ~1 s)
+  CompareOptions compare;  ///< samples and seed of the accuracy measurement
+  bool stretch_sm = true;  ///< measure the S → M efficiency of the parametrization
+};
+
+struct RemeshResult {
+  DomainGrid grid;                     ///< the unfolded sample grid (D → I)
+  std::vector<Vec3> sphere_points;     ///< #S D → S images of the grid samples
+  SurfaceSamples samples;              ///< #S surface samples (the geometry image channels)
+  GridRemesh remesh;                   ///< the watertight remesh
+  StretchDmResult stretch_dm;          ///< L² stretch of D → M (Table 3)
+  double stretch_efficiency_ds = 0.0;  ///< D → S on the n-tessellation
+  double stretch_efficiency_sm = 0.0;  ///< S → M of the input parametrization (0 if not asked)
+  CompareResult accuracy;         ///< input (non-hole faces) vs remesh; zeros if metrics == false
+  double seconds_domain = 0.0;    ///< grid + D → S
+  double seconds_locator = 0.0;   ///< spatial structure
+  double seconds_sampling = 0.0;  ///< locating and interpolating
+  double seconds_remesh = 0.0;    ///< welding + triangulating
+  double seconds_metrics = 0.0;   ///< stretch + PSNR
+  double seconds = 0.0;           ///< total
+};
+
+/// Remeshes `mesh`, parametrized by `sphere_points` (#V unit vectors, an embedding), into a
+/// geometry image over options.domain. Throws globe::Error(InvalidInput) for a bad n or a
+/// parametrization of the wrong size, IoError when an optimized domain map file is missing.
+RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> sphere_points,
+                                   const RemeshOptions& options = {},
+                                   const Progress& progress = {});
+
+/// Writes geometry.exr (float32 RGB = XYZ, RGBA with A = mask when some samples are invalid),
+/// geometry.npy (float32 H × W × 3, or 6 × H × W × 3 for the cube), normals.exr, colors.exr /
+/// texcoords.exr when present, mask.png when some samples are invalid, preview.png, remesh.ply
+/// and remesh.obj into `dir` (created if needed). EXR and PNG place the cube's 6 charts side by
+/// side left to right in the order +x, −x, +y, −y, +z, −z (image 6W × H). All writes are atomic.
+void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& result);
+
+/// The same from a grid and its samples (used by LOD and tests).
+void write_geometry_image_files(const std::filesystem::path& dir, const DomainGrid& grid,
+                                const SurfaceSamples& samples, const Mesh& remesh);
+
+}  // namespace globe

@@ -1,0 +1,46 @@
+#include "globe/remesh/lod.h"
+
+#include <string>
+
+#include "globe/core/error.h"
+
+namespace globe {
+
+std::vector<LodLevel> geometry_image_lod(const DomainGrid& grid, std::span<const Vec3> positions,
+                                         std::span<const std::uint8_t> valid,
+                                         std::span<const Vec3> normals) {
+  const int n = grid.n;
+  if (n < 1 || (n & (n - 1)) != 0)
+    throw_invalid_input("lod: n = " + std::to_string(n) +
+                        " is not a power of two; remesh with n = 2^k (e.g. 128) to get levels");
+  const auto ns = static_cast<std::size_t>(grid.n_samples());
+  if (positions.size() != ns || (!valid.empty() && valid.size() != ns) ||
+      (!normals.empty() && normals.size() != ns))
+    throw_invalid_input("lod: " + std::to_string(positions.size()) + " samples for a grid of " +
+                        std::to_string(ns));
+  std::vector<LodLevel> levels;
+  for (int m = n; m >= 1; m /= 2) {
+    LodLevel level;
+    level.n = m;
+    level.grid = make_domain_grid(grid.type, m);
+    const int stride = n / m;
+    const Index nm = level.grid.n_samples();
+    level.samples.positions.resize(nm);
+    if (!valid.empty()) level.samples.valid.resize(nm);
+    if (!normals.empty()) level.samples.normals.resize(nm);
+    for (int c = 0; c < level.grid.charts; ++c)
+      for (int j = 0; j < level.grid.height; ++j)
+        for (int i = 0; i < level.grid.width; ++i) {
+          const Index s = level.grid.index(c, i, j);
+          const Index fine = grid.index(c, stride * i, stride * j);
+          level.samples.positions[s] = positions[fine];
+          if (!valid.empty()) level.samples.valid[s] = valid[fine];
+          if (!normals.empty()) level.samples.normals[s] = normals[fine];
+        }
+    level.remesh = build_remesh(level.grid, level.samples);
+    levels.push_back(std::move(level));
+  }
+  return levels;
+}
+
+}  // namespace globe

@@ -1,0 +1,143 @@
+#include "globe/remesh/remesh.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+#include "globe/core/error.h"
+#include "globe/core/timer.h"
+#include "globe/mesh/io.h"
+#include "globe/remesh/image_io.h"
+#include "globe/sphere/stretch.h"
+
+namespace globe {
+
+RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> sphere_points,
+                                   const RemeshOptions& options, const Progress& progress) {
+  if (options.n < 1 || options.n > 4096)
+    throw_invalid_input("remesh: n must be in [1, 4096] (got " + std::to_string(options.n) + ")");
+  if (sphere_points.size() != mesh.positions.size())
+    throw_invalid_input("remesh: the parametrization has " + std::to_string(sphere_points.size()) +
+                        " sphere points but '" + mesh.name + "' has " +
+                        std::to_string(mesh.n_vertices()) +
+                        " vertices; it must be the parametrization of this mesh");
+  Stopwatch total, watch;
+  RemeshResult r;
+  report_progress(progress, "domain", 0.0);
+  r.grid = make_domain_grid(options.domain, options.n);
+  const DomainMap map(options.domain, options.map);
+  r.sphere_points = grid_sphere_points(r.grid, map);
+  r.seconds_domain = watch.seconds();
+
+  r.samples = sample_surface(mesh, sphere_points, r.sphere_points, options.sample, progress);
+  r.seconds_locator = r.samples.seconds_locator;
+  r.seconds_sampling = r.samples.seconds_sampling;
+
+  watch.reset();
+  r.remesh = build_remesh(r.grid, r.samples);
+  r.remesh.mesh.name = mesh.name.empty() ? "remesh" : mesh.name + " remesh";
+  r.seconds_remesh = watch.seconds();
+
+  watch.reset();
+  report_progress(progress, "metrics", 0.0);
+  const std::vector<Vec3> dom = stretch_domain_points(r.grid);
+  r.stretch_dm = stretch_efficiency_dm(dom, r.samples.positions, r.remesh.sample_faces);
+  {
+    const DomainTessellation tess = tessellate_domain(options.domain, options.n);
+    r.stretch_efficiency_ds = stretch_efficiency_d2s(tess, map_tessellation(tess, map));
+  }
+  if (options.stretch_sm)
+    r.stretch_efficiency_sm = measure_stretch(mesh, sphere_points).stretch_efficiency;
+  if (options.metrics) {
+    if (mesh.hole_faces.empty()) {
+      r.accuracy = compare_meshes(mesh, r.remesh.mesh, options.compare, progress);
+    } else {  // the original surface is the input without the faces that close its holes
+      Mesh original = mesh;
+      original.faces.clear();
+      for (Index f = 0; f < mesh.n_faces(); ++f)
+        if (!mesh.is_hole_face(f)) original.faces.push_back(mesh.faces[f]);
+      original.hole_faces.clear();
+      r.accuracy = compare_meshes(original, r.remesh.mesh, options.compare, progress);
+    }
+  }
+  r.seconds_metrics = watch.seconds();
+  r.seconds = total.seconds();
+  return r;
+}
+
+namespace {
+
+// Charts side by side: pixel (row j, column c·W + i) is sample (c, i, j).
+FloatImage chart_strip(const DomainGrid& grid, int channels,
+                       const std::function<void(Index s, float* px)>& fill) {
+  FloatImage img;
+  img.width = grid.width * grid.charts;
+  img.height = grid.height;
+  img.channels = channels;
+  img.data.assign(static_cast<std::size_t>(img.width) * img.height * channels, 0.0f);
+  for (int c = 0; c < grid.charts; ++c)
+    for (int j = 0; j < grid.height; ++j)
+      for (int i = 0; i < grid.width; ++i)
+        fill(grid.index(c, i, j),
+             &img.data[(static_cast<std::size_t>(j) * img.width + c * grid.width + i) * channels]);
+  return img;
+}
+
+}  // namespace
+
+void write_geometry_image_files(const std::filesystem::path& dir, const DomainGrid& grid,
+                                const SurfaceSamples& samples, const Mesh& remesh) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (!std::filesystem::is_directory(dir))
+    throw_io_error(dir.string() + ": cannot create the output directory");
+  const std::size_t ns = samples.positions.size();
+  if (static_cast<Index>(ns) != grid.n_samples())
+    throw_invalid_input("write_geometry_image_files: sample count does not match the grid");
+  const bool masked =
+      std::any_of(samples.valid.begin(), samples.valid.end(), [](std::uint8_t v) { return !v; });
+  auto ok = [&](Index s) { return samples.valid.empty() || samples.valid[s] != 0; };
+
+  write_exr(dir / "geometry.exr", chart_strip(grid, masked ? 4 : 3, [&](Index s, float* px) {
+              for (int k = 0; k < 3; ++k) px[k] = static_cast<float>(samples.positions[s][k]);
+              if (masked) px[3] = ok(s) ? 1.0f : 0.0f;
+            }));
+  if (!samples.normals.empty())
+    write_exr(dir / "normals.exr", chart_strip(grid, 3, [&](Index s, float* px) {
+                for (int k = 0; k < 3; ++k) px[k] = static_cast<float>(samples.normals[s][k]);
+              }));
+  if (!samples.colors.empty())
+    write_exr(dir / "colors.exr", chart_strip(grid, 3, [&](Index s, float* px) {
+                for (int k = 0; k < 3; ++k) px[k] = samples.colors[s][k];
+              }));
+  if (!samples.texcoords.empty())
+    write_exr(dir / "texcoords.exr", chart_strip(grid, 3, [&](Index s, float* px) {
+                for (int k = 0; k < 2; ++k) px[k] = static_cast<float>(samples.texcoords[s][k]);
+              }));
+
+  std::vector<float> flat(ns * 3);
+  for (std::size_t s = 0; s < ns; ++s)
+    for (int k = 0; k < 3; ++k) flat[3 * s + k] = static_cast<float>(samples.positions[s][k]);
+  std::vector<std::int64_t> shape{grid.height, grid.width, 3};
+  if (grid.charts > 1) shape.insert(shape.begin(), grid.charts);
+  write_npy(dir / "geometry.npy", flat, shape);
+
+  if (masked) {
+    std::vector<std::uint8_t> mask(ns);
+    const FloatImage strip = chart_strip(grid, 1, [&](Index s, float* px) { px[0] = ok(s); });
+    for (std::size_t k = 0; k < ns; ++k) mask[k] = strip.data[k] > 0.5f ? 255 : 0;
+    write_png(dir / "mask.png", mask, strip.width, strip.height, 1);
+  }
+  const std::vector<std::uint8_t> rgb =
+      shade_geometry_image(samples.positions, samples.valid, grid.width, grid.height, grid.charts);
+  write_png(dir / "preview.png", rgb, grid.width * grid.charts, grid.height, 3);
+
+  write_mesh(remesh, dir / "remesh.ply", {.binary = true});
+  write_mesh(remesh, dir / "remesh.obj");
+}
+
+void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& result) {
+  write_geometry_image_files(dir, result.grid, result.samples, result.remesh.mesh);
+}
+
+}  // namespace globe
