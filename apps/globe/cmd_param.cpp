@@ -1,12 +1,170 @@
-// `globe param`: placeholder until its stage lands.
+// `globe param MESH -o PREFIX [--effort N] [--threads N] [--seed N] [--json] [--quiet]`:
+// spherical parametrization (paper §3, sphere/parametrize.h). Writes PREFIX.sphere.obj (the
+// input's faces in input order, every vertex replaced by its unit-sphere point) and PREFIX.ply
+// (the input mesh with per-vertex float properties sx sy sz), both atomically.
+#include <unistd.h>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
 #include "cli_common.h"
 #include "globe/core/error.h"
+#include "globe/core/timer.h"
+#include "globe/mesh/io.h"
+#include "globe/mesh/validate.h"
+#include "globe/sphere/parametrize.h"
 
 namespace globe::cli {
 
+namespace {
+
+struct ParamArgs {
+  std::string input;
+  std::string output;
+  int effort = 2;
+  int threads = 0;
+  std::uint64_t seed = 1;
+  std::string method = "newton";
+  CommonFlags common;
+};
+
+// Progress line for the "param" stage with vertices inserted / total; other stages go to the
+// shared printer.
+Progress make_param_progress(bool quiet, Index n_vertices) {
+  if (quiet) return {};
+  Progress shared = make_progress_printer(false);
+  struct State {
+    Stopwatch watch;
+    double last = -1.0;
+    bool started = false;
+    bool tty = ::isatty(2) != 0;
+  };
+  auto st = std::make_shared<State>();
+  return [shared, st, n_vertices](std::string_view stage, double fraction) {
+    if (stage != "param") return shared(stage, fraction);
+    if (!st->started) {
+      st->started = true;
+      st->watch.reset();
+      std::fputc('\n', stderr);
+    }
+    const double t = st->watch.seconds();
+    const double interval = st->tty ? 0.1 : 2.0;
+    if (fraction < 1.0 && t - st->last < interval) return true;
+    st->last = t;
+    const auto inserted = static_cast<long long>(4 + fraction * (n_vertices - 4));
+    const double eta = fraction > 1e-3 ? t * (1.0 - fraction) / fraction : 0.0;
+    std::fprintf(stderr, "%sparam  vertices %lld/%d  %5.1f%%  elapsed %6.1fs  ETA %6.1fs%s",
+                 st->tty ? "\r" : "", inserted, n_vertices, 100.0 * fraction, t, eta,
+                 st->tty ? (fraction >= 1.0 ? "\n" : " ") : "\n");
+    return true;
+  };
+}
+
+void run_param(const ParamArgs& a) {
+  Stopwatch total;
+  if (a.output.empty()) throw_invalid_input("globe param: -o PREFIX is required");
+  ReadReport rep;
+  const Mesh input = read_mesh(a.input, {}, &rep);
+  const PreparedMesh prepared = prepare_pipeline_input(input);
+  const Mesh& mesh = prepared.mesh;
+  const bool same_numbering =
+      mesh.n_vertices() == input.n_vertices() && mesh.n_faces() == input.n_faces();
+
+  SphereParamOptions o;
+  o.effort = a.effort;
+  o.threads = a.threads;
+  o.seed = a.seed;
+  if (a.method == "paper")
+    o.method = VertexOptimizer::PaperLineSearch;
+  else if (a.method != "newton")
+    throw_invalid_input("globe param: --method must be 'newton' or 'paper', not '" + a.method +
+                        "'");
+  const SphereParamResult r =
+      parametrize_sphere(mesh, o, make_param_progress(a.common.quiet, mesh.n_vertices()));
+
+  // Outputs in the input's numbering (the prepared mesh differs only if the input had
+  // unreferenced vertices or needed re-orientation; then the prepared mesh is written).
+  Mesh sphere_mesh = same_numbering ? input : mesh;
+  Mesh ply_mesh = sphere_mesh;
+  std::vector<Vec3> points(sphere_mesh.positions.size(), Vec3::UnitZ());
+  if (same_numbering) {
+    for (std::size_t v = 0; v < prepared.vertex_map.size(); ++v)
+      points[prepared.vertex_map[v]] = r.sphere_points[v];
+  } else {
+    points = r.sphere_points;
+  }
+  sphere_mesh.positions = points;
+  sphere_mesh.normals.clear();
+  sphere_mesh.texcoords.clear();
+  sphere_mesh.colors.clear();
+  const std::string obj_path = a.output + ".sphere.obj";
+  const std::string ply_path = a.output + ".ply";
+  write_mesh(sphere_mesh, obj_path);
+  WriteOptions wo;
+  wo.binary = true;
+  std::vector<double> sx(points.size()), sy(points.size()), sz(points.size());
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    sx[v] = points[v].x();
+    sy[v] = points[v].y();
+    sz[v] = points[v].z();
+  }
+  wo.vertex_properties = {{"sx", sx}, {"sy", sy}, {"sz", sz}};
+  write_mesh(ply_mesh, ply_path, wo);
+
+  if (a.common.json) {
+    nlohmann::json j;
+    j["file"] = a.input;
+    j["vertices"] = mesh.n_vertices();
+    j["faces"] = mesh.n_faces();
+    j["effort"] = a.effort;
+    j["method"] = a.method;
+    j["seed"] = a.seed;
+    j["stretch_efficiency"] = r.stretch_efficiency;
+    j["rms_stretch"] = r.rms_stretch;
+    j["linf_stretch"] = r.linf_stretch;
+    j["flipped_triangles"] = r.flipped_triangles;
+    j["min_spherical_area"] = r.min_spherical_area;
+    j["spherical_area"] = r.spherical_area;
+    j["vertex_visits"] = r.vertex_visits;
+    j["global_relaxations"] = r.global_relaxations;
+    j["converged"] = r.converged;
+    j["seconds_pm"] = r.seconds_pm;
+    j["seconds_param"] = r.seconds_param;
+    j["seconds_total"] = total.seconds();
+    j["threads"] = r.threads;
+    j["outputs"] = {obj_path, ply_path};
+    j["notes"] = prepared.notes;
+    print_json(j);
+  } else {
+    std::printf("%s: %d vertices, %d faces\n", a.input.c_str(), mesh.n_vertices(), mesh.n_faces());
+    std::printf("  stretch efficiency %.4f (rms stretch %.4f, worst L-inf %.3f)\n",
+                r.stretch_efficiency, r.rms_stretch, r.linf_stretch);
+    std::printf("  embedding: %d flipped triangles, min spherical area %.3g, area/4pi %.9f\n",
+                r.flipped_triangles, r.min_spherical_area, r.spherical_area / kFourPi);
+    std::printf("  seconds: pm %.2f, param %.2f, total %.2f (%d thread%s)\n", r.seconds_pm,
+                r.seconds_param, total.seconds(), r.threads, r.threads == 1 ? "" : "s");
+    std::printf("  wrote %s, %s\n", obj_path.c_str(), ply_path.c_str());
+  }
+}
+
+}  // namespace
+
 void register_param_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("param", "(not implemented yet)");
-  sub->callback([] { throw_invalid_input("'globe param' is not implemented yet"); });
+  auto args = std::make_shared<ParamArgs>();
+  auto* sub = app.add_subcommand("param", "Spherical parametrization of a closed genus-0 mesh");
+  sub->add_option("mesh", args->input, "Input mesh (OBJ, OFF, PLY, STL)")->required();
+  sub->add_option("-o,--output", args->output,
+                  "Output prefix: writes PREFIX.sphere.obj and PREFIX.ply")
+      ->required();
+  sub->add_option("--effort", args->effort, "Time/quality trade-off 0..5 (default 2)")
+      ->check(CLI::Range(0, 5));
+  sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--seed", args->seed, "Random seed (results are deterministic for a seed)");
+  sub->add_option("--method", args->method,
+                  "Vertex optimizer: newton (default) or paper (random great-circle searches)");
+  add_common_flags(sub, args->common);
+  sub->callback([args] { run_param(*args); });
 }
 
 }  // namespace globe::cli
