@@ -32,14 +32,14 @@ namespace {
 namespace fs = std::filesystem;
 using namespace globe::test;
 
-struct Run {
+struct CliRun {
   int exit_code = -1;
   int signal = 0;
   std::string err;
 };
 
 /// Runs the CLI directly (posix_spawn, no shell) so that a signal is seen as a signal.
-Run run_globe(const std::vector<std::string>& args, const fs::path& err_file) {
+CliRun run_globe(const std::vector<std::string>& args, const fs::path& err_file) {
   std::vector<std::string> argv_s = {GLOBE_CLI};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -52,7 +52,7 @@ Run run_globe(const std::vector<std::string>& args, const fs::path& err_file) {
   posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
                                    0644);
   pid_t pid;
-  Run r;
+  CliRun r;
   if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) {
     posix_spawn_file_actions_destroy(&actions);
     r.exit_code = -2;
@@ -68,7 +68,7 @@ Run run_globe(const std::vector<std::string>& args, const fs::path& err_file) {
 }
 
 /// The checks every CLI run must pass.
-void check_run(const Run& r, const std::string& what) {
+void check_run(const CliRun& r, const std::string& what) {
   EXPECT_EQ(r.signal, 0) << what << ": killed by signal " << r.signal << "\n" << r.err;
   EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << what << ": exit " << r.exit_code << "\n"
                                                     << r.err;
@@ -98,11 +98,11 @@ TEST(Robustness, MutatedFilesThroughCli) {
         o << mutate(f, i, rng);
       }
       const std::string what = input.filename().string();
-      Run info = run_globe({"info", input.string()}, err);
+      CliRun info = run_globe({"info", input.string()}, err);
       check_run(info, what + " (info)");
       // The pipeline entry; `globe pm` writes its output only on success.
       const fs::path out = out_dir / (f.name + "-" + std::to_string(i) + ".pm");
-      Run pm = run_globe({"pm", input.string(), "-o", out.string(), "--quiet"}, err);
+      CliRun pm = run_globe({"pm", input.string(), "-o", out.string(), "--quiet"}, err);
       check_run(pm, what + " (pm)");
       EXPECT_EQ(fs::exists(out), pm.exit_code == 0) << what;
       if (info.exit_code != 0 && pm.exit_code == 0)
@@ -123,18 +123,18 @@ TEST(Robustness, EmptyAndMissingAndDirectoryInputs) {
   const fs::path dir = test::temp_dir();
   const fs::path err = dir / "stderr.txt";
   { std::ofstream o(dir / "empty.obj"); }
-  Run a = run_globe({"info", (dir / "empty.obj").string()}, err);
+  CliRun a = run_globe({"info", (dir / "empty.obj").string()}, err);
   check_run(a, "empty");
   EXPECT_EQ(a.exit_code, 1);
   EXPECT_NE(a.err.find("empty.obj: empty file"), std::string::npos) << a.err;
-  Run b = run_globe({"info", (dir / "missing.obj").string()}, err);
+  CliRun b = run_globe({"info", (dir / "missing.obj").string()}, err);
   check_run(b, "missing");
   EXPECT_NE(b.err.find("missing.obj: cannot open"), std::string::npos) << b.err;
   fs::create_directories(dir / "d.obj");
-  Run c = run_globe({"info", (dir / "d.obj").string()}, err);
+  CliRun c = run_globe({"info", (dir / "d.obj").string()}, err);
   check_run(c, "directory");
   EXPECT_EQ(c.exit_code, 1);
-  Run d = run_globe({"info", (dir / "x.xyz").string()}, err);
+  CliRun d = run_globe({"info", (dir / "x.xyz").string()}, err);
   check_run(d, "extension");
   EXPECT_NE(d.err.find("unknown mesh format"), std::string::npos) << d.err;
 }
