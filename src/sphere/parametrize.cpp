@@ -8,6 +8,7 @@
 
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
+#include "sphere/detail/global_newton.h"
 #include "sphere/detail/relax.h"
 
 namespace globe {
@@ -16,26 +17,28 @@ namespace {
 struct Schedule {
   int local_rounds;         // passes over the new vertex's ring after each insertion
   double growth;            // global relaxation each time #V grew by this factor
-  double global_threshold;  // priority-queue threshold of intermediate global relaxations
+  int level_newton;         // all-vertex Newton steps per intermediate global relaxation
+  int final_newton;         // ... in the final one
+  double global_threshold;  // one-vertex priority-queue pass threshold (>= 1: no such pass)
   double final_threshold;   // ... of the final one
   int newton_iterations;    // Newton iterations per vertex visit
-  double piece_chord;       // integration accuracy
+  double piece_chord;       // integration accuracy during optimization
 };
 
 Schedule schedule_for(int effort) {
   switch (effort) {
     case 0:
-      return {1, 4.0, 1e-2, 3e-3, 1, 0.3};
+      return {1, 4.0, 4, 10, 1.0, 1.0, 1, 0.3};
     case 1:
-      return {1, 2.0, 3e-3, 1e-3, 1, 0.25};
+      return {1, 2.0, 5, 20, 1.0, 1.0, 1, 0.25};
     case 2:
-      return {2, 2.0, 1e-3, 1e-4, 1, 0.2};
+      return {2, 2.0, 8, 40, 1.0, 1.0, 1, 0.2};
     case 3:
-      return {2, 1.5, 1e-3, 3e-5, 1, 0.15};
+      return {2, 1.5, 10, 80, 1.0, 1e-4, 1, 0.15};
     case 4:
-      return {3, 1.3, 3e-4, 1e-5, 2, 0.1};
+      return {2, 1.5, 15, 150, 1.0, 1e-5, 2, 0.12};
     default:
-      return {3, 1.3, 1e-4, 3e-6, 2, 0.1};
+      return {3, 1.3, 20, 300, 1.0, 1e-5, 2, 0.1};
   }
 }
 
@@ -108,6 +111,8 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   if (options.final_threshold > 0.0) sch.final_threshold = options.final_threshold;
   if (options.local_rounds >= 0) sch.local_rounds = options.local_rounds;
   if (options.newton_iterations > 0) sch.newton_iterations = options.newton_iterations;
+  if (options.level_newton_iterations >= 0) sch.level_newton = options.level_newton_iterations;
+  if (options.final_newton_iterations >= 0) sch.final_newton = options.final_newton_iterations;
   StretchOptions stretch = options.stretch;
   // The optimization integrates more coarsely than the final measurement (which uses
   // options.stretch as given): the difference is a few per mille on large pieces only.
@@ -158,8 +163,26 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
     ++r.vertex_visits;
     if (o.moved) sph[v] = o.point;
   };
-  auto global = [&](double threshold) {
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  auto global = [&](double threshold, int newton_steps) {
     prob.n_vertices = ref.n_vertices();
+    if (newton_steps > 0) {
+      detail::GlobalNewtonProblem gp;
+      gp.faces = &ref.faces();
+      gp.n_faces = ref.n_faces();
+      gp.n_vertices = ref.n_vertices();
+      gp.positions = pos.data();
+      gp.sphere = sph.data();
+      gp.face_weight = weight.data();
+      const auto gs = detail::global_newton(gp, stretch, newton_steps, 1e-7, threads);
+      r.global_newton_iterations += gs.iterations;
+    }
+    if (threshold >= 1.0) {  // Newton only
+      ++r.global_relaxations;
+      return;
+    }
     const auto st = detail::relax_vertices(prob, relaxer, {}, threshold,
                                            static_cast<std::int64_t>(40) * prob.n_vertices + 100);
     r.vertex_visits += st.visits;
@@ -167,7 +190,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
     ++r.global_relaxations;
   };
 
-  global(sch.global_threshold);
+  global(sch.global_threshold, sch.level_newton);
   double next_global = 4.0 * sch.growth;
   std::vector<Index> nbrs;
   const std::size_t n_splits = pm.vsplits.size();
@@ -199,12 +222,12 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
       optimize_one(vt);
     }
     if (ref.n_vertices() >= next_global && ref.n_vertices() < n_total) {
-      global(sch.global_threshold);
+      global(sch.global_threshold, sch.level_newton);
       next_global *= sch.growth;
     }
     if ((i & 255) == 0) report_progress(progress, "param", double(i) / double(n_splits));
   }
-  global(sch.final_threshold);
+  global(sch.final_threshold, sch.final_newton);
   report_progress(progress, "param", 1.0);
 
   r.sphere_points.assign(n_total, Vec3::Zero());
@@ -221,7 +244,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   r.flipped_triangles = m.flipped_triangles;
   r.min_spherical_area = m.min_spherical_area;
   r.spherical_area = m.spherical_area;
-  r.threads = 1;
+  r.threads = threads;
   r.seconds_param = watch.seconds();
   r.seconds_total = r.seconds_param;
   return r;

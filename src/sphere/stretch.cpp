@@ -82,11 +82,11 @@ void evaluate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVer
   };
   if (o.direction == StretchDirection::SphereToSurface) {
     plain = am * 0.5 * s;
-    reg = o.regularizer_epsilon > 0.0 ? o.regularizer_epsilon * am / power(smin2) : 0.0;
+    reg = o.regularizer_epsilon > 0.0 ? 0.5 * o.regularizer_epsilon * am / power(smin2) : 0.0;
     linf = std::sqrt(smax2);
   } else {
     plain = as * 0.5 * s / (d * d);
-    reg = o.regularizer_epsilon > 0.0 ? o.regularizer_epsilon * as * power(smax2) : 0.0;
+    reg = o.regularizer_epsilon > 0.0 ? 0.5 * o.regularizer_epsilon * as * power(smax2) : 0.0;
     linf = 1.0 / std::sqrt(smin2);
   }
   acc.plain += plain;

@@ -53,6 +53,11 @@ struct SphereParamOptions {
   int local_rounds = -1;
   /// Newton iterations per vertex visit.
   int newton_iterations = 0;
+  /// Projected-Newton steps on all vertices at once per intermediate global relaxation (0 =
+  /// none: the paper's one-vertex-at-a-time relaxation only).
+  int level_newton_iterations = -1;
+  /// ... in the final relaxation.
+  int final_newton_iterations = -1;
 };
 
 struct SphereParamResult {
@@ -63,12 +68,13 @@ struct SphereParamResult {
   double linf_stretch = 0.0;
   Index flipped_triangles = 0;  ///< always 0 for a successful run
   double min_spherical_area = 0.0;
-  double spherical_area = 0.0;     ///< 4π for an embedding
-  std::int64_t vertex_visits = 0;  ///< single-vertex optimizations performed
-  int global_relaxations = 0;      ///< full priority-queue passes
-  bool converged = true;           ///< false if a visit cap stopped a pass early
-  double seconds_pm = 0.0;         ///< building the progressive mesh
-  double seconds_param = 0.0;      ///< coarse-to-fine optimization
+  double spherical_area = 0.0;       ///< 4π for an embedding
+  std::int64_t vertex_visits = 0;    ///< single-vertex optimizations performed
+  int global_relaxations = 0;        ///< full priority-queue passes
+  int global_newton_iterations = 0;  ///< accepted all-vertex Newton steps
+  bool converged = true;             ///< false if a visit cap stopped a pass early
+  double seconds_pm = 0.0;           ///< building the progressive mesh
+  double seconds_param = 0.0;        ///< coarse-to-fine optimization
   double seconds_total = 0.0;
   int threads = 1;  ///< threads used
 };

@@ -30,7 +30,9 @@ enum class StretchDirection {
 struct StretchOptions {
   /// Direction of the measured map (see StretchDirection).
   StretchDirection direction = StretchDirection::SphereToSurface;
-  /// ε of the inverse-stretch regularizer ε(A_M/4π)^{p/2+1}Γ^p added to the integrand (§3.4);
+  /// ε of the inverse-stretch regularizer ε(A_M/4π)^{p/2+1}Γ^p (§3.4), added to the paper's
+  /// integrand (1/γ² + 1/Γ²) before the ½ normalization, i.e. the energy density is
+  /// ½(1/γ² + 1/Γ² + εΓ^p) at A_M = 4π: the same minimizer as the paper's energy.
   /// 0 disables it. Never included in the reported efficiency.
   double regularizer_epsilon = 1e-4;
   /// p of the regularizer (§3.4 uses 6); any value ≥ 2.

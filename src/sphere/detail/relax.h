@@ -71,8 +71,8 @@ Vec3 kernel_point(const VertexRelaxer& star, const Vec3& hint, const Vec3& hint_
 struct RelaxProblem {
   const std::vector<Face>* faces = nullptr;
   std::function<std::span<const Index>(Index)> vertex_faces;  // incident faces (unordered)
-  const Vec3* positions = nullptr;                   // scaled mesh positions
-  Vec3* sphere = nullptr;                            // in/out
+  const Vec3* positions = nullptr;                            // scaled mesh positions
+  Vec3* sphere = nullptr;                                     // in/out
   const double* face_weight = nullptr;
   const std::uint8_t* fixed = nullptr;  // may be null
   Index n_vertices = 0;
