@@ -28,17 +28,17 @@ struct Schedule {
 Schedule schedule_for(int effort) {
   switch (effort) {
     case 0:
-      return {1, 4.0, 4, 10, 1.0, 1.0, 1, 0.3};
+      return {1, 4.0, 3, 6, 1.0, 1.0, 1, 0.3};
     case 1:
       return {1, 2.0, 5, 20, 1.0, 1.0, 1, 0.25};
     case 2:
       return {2, 2.0, 8, 40, 1.0, 1.0, 1, 0.2};
     case 3:
-      return {2, 1.5, 10, 80, 1.0, 1e-4, 1, 0.15};
+      return {2, 2.0, 12, 80, 1.0, 1.0, 1, 0.2};
     case 4:
-      return {2, 1.5, 15, 150, 1.0, 1e-5, 2, 0.12};
+      return {2, 1.5, 15, 150, 1.0, 1.0, 1, 0.15};
     default:
-      return {3, 1.3, 20, 300, 1.0, 1e-5, 2, 0.1};
+      return {3, 1.5, 20, 300, 1.0, 1e-5, 1, 0.1};
   }
 }
 

@@ -21,13 +21,14 @@
 namespace globe {
 
 struct SphereParamOptions {
-  /// Time/quality trade-off 0..5 (docs/sphere.md):
-  ///  0: new vertex + ring once; global relaxations every ×4 growth, threshold 1e-2.
-  ///  1: ring optimized once; every ×2, threshold 3e-3.
-  ///  2 (default): ring twice; every ×2, threshold 1e-3; final threshold 1e-4.
-  ///  3: as 2 with global relaxations every ×1.5 and final threshold 3e-5.
-  ///  4: as 3, every ×1.3, 2 Newton iterations per visit, final threshold 1e-5.
-  ///  5: as 4, finer integration (pieces ≤ 0.05), final threshold 3e-6.
+  /// Time/quality trade-off 0..5 (docs/sphere.md). Each level: ring passes after an insertion,
+  /// global relaxation every ×growth of #V, all-vertex Newton steps per relaxation / final:
+  ///  0: 1 pass, ×4, 3 / 6 steps, integration pieces ≤ 0.3
+  ///  1: 1 pass, ×2, 5 / 20, ≤ 0.25
+  ///  2 (default): 2 passes, ×2, 8 / 40, ≤ 0.2
+  ///  3: 2 passes, ×2, 12 / 80, ≤ 0.2
+  ///  4: 2 passes, ×1.5, 15 / 150, ≤ 0.15
+  ///  5: 3 passes, ×1.5, 20 / 300 + a final one-vertex priority-queue pass, ≤ 0.1
   int effort = 2;
   /// Worker threads (0 = all cores). Results do not depend on it.
   int threads = 0;
