@@ -4,8 +4,9 @@
 // Data structure: flat face array (input corner slots kept, so orientation and corner order survive
 // every collapse) plus one small vector of incident faces per vertex. A half-edge collapse u -> v
 // only rewrites the faces of u, so this is all the adjacency the collapse needs; neighbours are
-// read off the faces (the vertex after u in each face of u). Measured against OpenMesh's halfedge
-// mesh + decimater in docs/pm.md: this is several times faster and makes recording vsplits trivial.
+// read off the faces (the vertex after u in each face of u). Measured against OpenMesh's
+// halfedge mesh + decimater (bench/RESULTS-pm.md): about 3x less CPU time with more checks, and
+// recording vsplits is trivial here.
 #include <algorithm>
 #include <array>
 #include <cmath>
