@@ -38,7 +38,7 @@ struct DomainMapOptions {
   DomainMapKind kind = DomainMapKind::Optimized;  ///< which D → S map
   int cube_split = 4;  ///< cube, procedural maps only: 2, 4 or 8 triangles per cube face
   /// Optimized only: directory with <domain>.gdm files; empty = the repository's data/domain_maps.
-  std::filesystem::path data_dir;
+  std::filesystem::path data_dir = {};
 };
 
 /// A D → S map, ready to evaluate (Optimized loads its data once at construction).
@@ -58,15 +58,25 @@ class DomainMap {
   Vec3 to_sphere(const Vec3& p) const;
   /// S → D: the domain point mapping to unit vector q (inverse; to ~1e-12).
   Vec3 to_domain(const Vec3& q) const;
+  /// Procedural maps: the polyhedron face containing p (the face whose triangle map applies).
+  Index face_of(const Vec3& p) const;
+  /// Procedural maps: D → S with the triangle map of polyhedron `face` (p on or near that face;
+  /// barycentrics clamped). Only differs from to_sphere on edges of the non-C⁰ Area map.
+  Vec3 to_sphere_on_face(Index face, const Vec3& p) const;
+  /// Procedural maps: the polyhedron whose faces carry the triangle maps (empty when optimized).
+  const DomainPolyhedron& polyhedron() const { return poly_; }
   /// Optimized maps: the stored tessellation's n (0 for procedural maps).
   int stored_n() const;
 
+  struct Stored;  ///< implementation detail of optimized maps
+
  private:
-  struct Stored;
   DomainType type_;
   DomainMapKind kind_;
   DomainPolyhedron poly_;
   TriangleMap tmap_ = TriangleMap::Gnomonic;
+  std::vector<Mat3> inv_domain_;  ///< per face: inverse of the corner matrix (locating p)
+  std::vector<Mat3> inv_sphere_;  ///< per face: inverse of the sphere-corner matrix (locating q)
   std::shared_ptr<const Stored> stored_;
 };
 
@@ -81,6 +91,8 @@ double stretch_efficiency_d2s(const DomainTessellation& tess,
                               const std::vector<Vec3>& sphere_points);
 
 /// Efficiency of `map` integrated on the m-tessellation (m = 256 is converged to ~1e-4).
+/// Procedural maps are evaluated per polyhedron face, so a map that is not C⁰ (Area) is measured
+/// face by face, as Table 2 does.
 double domain_map_efficiency(const DomainMap& map, int m = 256);
 
 struct OptimizeDomainMapOptions {
@@ -108,6 +120,10 @@ OptimizeDomainMapResult optimize_domain_map(DomainType type,
 void write_domain_map_file(const std::filesystem::path& path, DomainType type, int n,
                            const std::vector<Vec3>& sphere_points);
 std::vector<Vec3> read_domain_map_file(const std::filesystem::path& path, DomainType type, int& n);
+
+/// Central projection of a nonzero vector onto the domain polyhedron surface (the gnomonic
+/// inverse; flat-octa: the octahedron).
+Vec3 project_to_domain(DomainType type, const Vec3& q);
 
 /// Default stored-map directory (the repository's data/domain_maps).
 std::filesystem::path default_domain_map_dir();

@@ -10,14 +10,18 @@
 #include <string_view>
 
 #include "globe/core/types.h"
+#include "globe/sphere/stretch.h"
 
 namespace globe {
 
 enum class TriangleMap {
   Gnomonic,  ///< central projection of αA + βB + γC
-  TwoSlerp,  ///< 2-slerp symmetrized: normalized α·2slerp(A,B,C) + β·2slerp(B,C,A) +
-             ///< γ·2slerp(C,A,B)
-  ArvoTurk,  ///< Arvo ∘ Turk⁻¹ symmetrized the same way (area-uniform before symmetrization)
+  /// 2-slerp symmetrized: normalized 2slerp(A,B,C) + 2slerp(B,C,A) + 2slerp(C,A,B) (equal
+  /// weights: they reproduce Table 2; the paper's text weights by α, β, γ)
+  TwoSlerp,
+  /// Arvo ∘ Turk⁻¹ symmetrized: normalized α·AT(A,B,C) + β·AT(B,C,A) + γ·AT(C,A,B), AT being
+  /// area-uniform (Turk's square ↔ triangle, Arvo's square → spherical triangle)
+  ArvoTurk,
   BussFillmore,  ///< spherical weighted average: Σ w_i log_P(A_i) = 0
   Area,          ///< barycentrics = ratios of the spherical sub-triangle areas
   Subdivision,   ///< recursive 1-to-4 subdivision of both triangles (normalized edge midpoints)

@@ -47,8 +47,9 @@ GridCoord domain_to_grid(const DomainGrid& grid, const Vec3& domain_point);
 std::vector<Vec3> grid_sphere_points(const DomainGrid& grid, const DomainMap& map);
 
 /// Splits every quad into 2 triangles. `use_diagonal_02(q)` returns true to split quad q (index
-/// into grid.quads) along corners 0–2, false for 1–3. Default (empty function): the diagonal
-/// pointing to the chart centre (symmetric). The remesh stage passes "shorter on the surface".
+/// into grid.quads) along corners 0–2, false for 1–3. Default (empty function): the pattern of
+/// unfolded_grid_triangles (cube: towards the chart centre; flat-octa: along the flat faces'
+/// edges). The remesh stage passes "shorter diagonal on the sampled surface".
 std::vector<Face> triangulate_quads(const DomainGrid& grid,
                                     const std::function<bool(Index quad)>& use_diagonal_02 = {});
 

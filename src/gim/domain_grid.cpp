@@ -1,0 +1,103 @@
+// D → I sample grids (§4.1): domain points, unique ids, connectivity, sphere points.
+#include "globe/gim/domain_grid.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "globe/core/error.h"
+
+namespace globe {
+
+DomainGrid make_domain_grid(DomainType type, int n) {
+  DomainTessellation tess = tessellate_domain(type, n);
+  GridShape shape = unfolded_grid_shape(type, n);
+  DomainGrid g;
+  g.type = type;
+  g.n = n;
+  g.width = shape.width;
+  g.height = shape.height;
+  g.charts = shape.charts;
+  g.unique_id = tess.grid_to_vertex;
+  g.points.reserve(g.unique_id.size());
+  for (Index id : g.unique_id) g.points.push_back(tess.points[id]);
+  g.n_unique_ = tess.n_vertices();
+  if (type == DomainType::Tetrahedron || type == DomainType::Octahedron) {
+    g.triangles = unfolded_grid_triangles(type, n);
+  } else {
+    for (int c = 0; c < g.charts; ++c)
+      for (int j = 0; j + 1 < g.height; ++j)
+        for (int i = 0; i + 1 < g.width; ++i)
+          g.quads.push_back({g.index(c, i, j), g.index(c, i + 1, j), g.index(c, i + 1, j + 1),
+                             g.index(c, i, j + 1)});
+  }
+  return g;
+}
+
+GridCoord domain_to_grid(const DomainGrid& grid, const Vec3& domain_point) {
+  return domain_point_to_grid(grid.type, grid.n, domain_point);
+}
+
+std::vector<Vec3> grid_sphere_points(const DomainGrid& grid, const DomainMap& map) {
+  if (map.type() != grid.type)
+    throw_invalid_input("grid_sphere_points: a " + domain_name(map.type()) +
+                        " map cannot sample a " + domain_name(grid.type) + " grid");
+  // Evaluate once per unique domain point so duplicates are bit-identical.
+  std::vector<Index> first(grid.n_unique(), -1);
+  for (Index s = 0; s < grid.n_samples(); ++s)
+    if (first[grid.unique_id[s]] < 0) first[grid.unique_id[s]] = s;
+  std::vector<Vec3> unique(grid.n_unique());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, unique.size(), 256),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t u = r.begin(); u != r.end(); ++u)
+                        unique[u] = map.to_sphere(grid.points[first[u]]);
+                    });
+  std::vector<Vec3> out(grid.n_samples());
+  for (Index s = 0; s < grid.n_samples(); ++s) out[s] = unique[grid.unique_id[s]];
+  return out;
+}
+
+std::vector<Face> triangulate_quads(const DomainGrid& grid,
+                                    const std::function<bool(Index quad)>& use_diagonal_02) {
+  std::vector<Face> tris;
+  tris.reserve(2 * grid.quads.size());
+  const int cw = grid.width - 1, ch = grid.height - 1;
+  for (Index q = 0; q < static_cast<Index>(grid.quads.size()); ++q) {
+    const Quad& Q = grid.quads[q];
+    bool d02;
+    if (use_diagonal_02) {
+      d02 = use_diagonal_02(q);
+    } else {
+      int i = q % cw, j = (q / cw) % ch;
+      double n = grid.n;
+      if (grid.type == DomainType::Cube) {
+        d02 = (i + 0.5 - 0.5 * n) * (j + 0.5 - 0.5 * n) > 0;
+      } else {
+        d02 = (i + 0.5 - n) * (j + 0.5 - n) < 0;
+      }
+    }
+    if (d02) {
+      tris.push_back({Q[0], Q[1], Q[2]});
+      tris.push_back({Q[0], Q[2], Q[3]});
+    } else {
+      tris.push_back({Q[0], Q[1], Q[3]});
+      tris.push_back({Q[1], Q[2], Q[3]});
+    }
+  }
+  return tris;
+}
+
+std::vector<Face> grid_triangles(const DomainGrid& grid, const std::vector<Vec3>& positions) {
+  if (!grid.triangles.empty()) return grid.triangles;
+  if (positions.empty()) return triangulate_quads(grid);
+  if (static_cast<Index>(positions.size()) != grid.n_samples())
+    throw_invalid_input("grid_triangles: " + std::to_string(positions.size()) +
+                        " positions for a grid of " + std::to_string(grid.n_samples()) +
+                        " samples");
+  return triangulate_quads(grid, [&](Index q) {
+    const Quad& Q = grid.quads[q];
+    return (positions[Q[0]] - positions[Q[2]]).squaredNorm() <=
+           (positions[Q[1]] - positions[Q[3]]).squaredNorm();
+  });
+}
+
+}  // namespace globe
