@@ -27,6 +27,15 @@ namespace {
 
 constexpr std::int64_t kMaxIndex = std::numeric_limits<Index>::max() - 1;
 
+/// double -> float without undefined behaviour for values beyond the float range (they become
+/// ±infinity, which the callers reject or clamp).
+float to_float(double x) {
+  constexpr double kMax = static_cast<double>(std::numeric_limits<float>::max());
+  if (x > kMax) return std::numeric_limits<float>::infinity();
+  if (x < -kMax) return -std::numeric_limits<float>::infinity();
+  return static_cast<float>(x);
+}
+
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -101,8 +110,7 @@ Mesh parse_obj(std::string_view bytes, const std::string& name, const ReadOption
           if (!in.read_double(rgb[2])) fail_at(name, in.line(), "vertex color needs 3 components");
           if (colors.size() < mesh.positions.size())
             colors.resize(mesh.positions.size(), Vec3f::Zero());
-          colors.push_back(Vec3f(static_cast<float>(rgb[0]), static_cast<float>(rgb[1]),
-                                 static_cast<float>(rgb[2])));
+          colors.push_back(Vec3f(to_float(rgb[0]), to_float(rgb[1]), to_float(rgb[2])));
           ++colored;
         }
       }
@@ -377,8 +385,7 @@ Mesh parse_off(std::string_view bytes, const std::string& name, const ReadOption
     }
     const int color_n = has_c ? (has_st ? n_rest - 2 : n_rest) : 0;
     if (has_c) {
-      Vec3f col(static_cast<float>(rest[0]), static_cast<float>(rest[1]),
-                static_cast<float>(rest[2]));
+      Vec3f col(to_float(rest[0]), to_float(rest[1]), to_float(rest[2]));
       max_color = std::max(max_color, col.maxCoeff());
       if (options.read_attributes) mesh.colors[static_cast<std::size_t>(v)] = col;
     }
@@ -573,7 +580,7 @@ class PlyReader {
         std::int64_t i;
         if (!text_.read_int(i)) {
           double d;
-          if (!text_.read_double(d) || d != std::floor(d))
+          if (!text_.read_double(d) || d != std::floor(d) || std::fabs(d) > 9e18)
             fail_at(name_, line(), "expected an integer, got '" + std::string(text_.token()) + "'");
           i = static_cast<std::int64_t>(d);
         }
@@ -582,7 +589,7 @@ class PlyReader {
         if (!text_.read_double(out))
           fail_at(name_, line(), "expected a number, got '" + std::string(text_.token()) + "'");
         // Same value as the binary encoding of this property would give.
-        if (t == PlyType::Float32) out = static_cast<double>(static_cast<float>(out));
+        if (t == PlyType::Float32) out = static_cast<double>(to_float(out));
       }
       return true;
     }
@@ -852,7 +859,7 @@ Mesh parse_ply(std::string_view bytes, const std::string& name, const ReadOption
             case VSlot::B:
               if (attrs)
                 mesh.colors[vi][static_cast<int>(slots[k]) - static_cast<int>(VSlot::R)] =
-                    static_cast<float>(v) * color_scale;
+                    to_float(v) * color_scale;
               break;
             case VSlot::U:
             case VSlot::V:

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cstring>
 #include <fstream>
+#include <limits>
 
 #include "globe/core/atomic_file.h"
 #include "globe/core/error.h"
@@ -16,6 +17,14 @@ namespace globe {
 namespace fs = std::filesystem;
 
 namespace {
+
+/// double -> float without undefined behaviour beyond the float range (gives ±infinity).
+float to_float(double x) {
+  constexpr double kMax = static_cast<double>(std::numeric_limits<float>::max());
+  if (x > kMax) return std::numeric_limits<float>::infinity();
+  if (x < -kMax) return -std::numeric_limits<float>::infinity();
+  return static_cast<float>(x);
+}
 
 class Out {
  public:
@@ -185,7 +194,7 @@ std::string format_ply(const Mesh& mesh, const WriteOptions& options) {
   o.str("element face ").integer(static_cast<std::int64_t>(mesh.faces.size())).ch('\n');
   o.str("property list uchar int vertex_indices\nend_header\n");
   auto color_byte = [](float x) {
-    float y = std::clamp(x, 0.0f, 1.0f) * 255.0f + 0.5f;
+    float y = (x >= 0.0f ? std::min(x, 1.0f) : 0.0f) * 255.0f + 0.5f;  // NaN -> 0
     return static_cast<std::uint8_t>(y);
   };
   std::vector<const std::vector<double>*> extras;
@@ -195,26 +204,24 @@ std::string format_ply(const Mesh& mesh, const WriteOptions& options) {
     if (bin) {
       o.raw(p.x()).raw(p.y()).raw(p.z());
       if (n)
-        o.raw(static_cast<float>(mesh.normals[v].x()))
-            .raw(static_cast<float>(mesh.normals[v].y()))
-            .raw(static_cast<float>(mesh.normals[v].z()));
+        o.raw(to_float(mesh.normals[v].x()))
+            .raw(to_float(mesh.normals[v].y()))
+            .raw(to_float(mesh.normals[v].z()));
       if (c)
         o.raw(color_byte(mesh.colors[v].x()))
             .raw(color_byte(mesh.colors[v].y()))
             .raw(color_byte(mesh.colors[v].z()));
-      if (t)
-        o.raw(static_cast<float>(mesh.texcoords[v].x()))
-            .raw(static_cast<float>(mesh.texcoords[v].y()));
-      for (const auto* e : extras) o.raw(static_cast<float>((*e)[v]));
+      if (t) o.raw(to_float(mesh.texcoords[v].x())).raw(to_float(mesh.texcoords[v].y()));
+      for (const auto* e : extras) o.raw(to_float((*e)[v]));
     } else {
       o.num(p.x()).ch(' ').num(p.y()).ch(' ').num(p.z());
       if (n)
         o.ch(' ')
-            .num(static_cast<float>(mesh.normals[v].x()))
+            .num(to_float(mesh.normals[v].x()))
             .ch(' ')
-            .num(static_cast<float>(mesh.normals[v].y()))
+            .num(to_float(mesh.normals[v].y()))
             .ch(' ')
-            .num(static_cast<float>(mesh.normals[v].z()));
+            .num(to_float(mesh.normals[v].z()));
       if (c)
         o.ch(' ')
             .integer(color_byte(mesh.colors[v].x()))
@@ -223,12 +230,9 @@ std::string format_ply(const Mesh& mesh, const WriteOptions& options) {
             .ch(' ')
             .integer(color_byte(mesh.colors[v].z()));
       if (t)
-        o.ch(' ')
-            .num(static_cast<float>(mesh.texcoords[v].x()))
-            .ch(' ')
-            .num(static_cast<float>(mesh.texcoords[v].y()));
+        o.ch(' ').num(to_float(mesh.texcoords[v].x())).ch(' ').num(to_float(mesh.texcoords[v].y()));
       // Extra channels are float in the file: print the float value so reading it back is exact.
-      for (const auto* e : extras) o.ch(' ').num(static_cast<float>((*e)[v]));
+      for (const auto* e : extras) o.ch(' ').num(to_float((*e)[v]));
       o.ch('\n');
     }
   }
@@ -255,9 +259,9 @@ std::string format_stl(const Mesh& mesh) {
     Vec3 nrm = (b - a).cross(c - a);
     const double len = nrm.norm();
     if (len > 0) nrm /= len;
-    for (int k = 0; k < 3; ++k) o.raw(static_cast<float>(nrm[k]));
+    for (int k = 0; k < 3; ++k) o.raw(to_float(nrm[k]));
     for (const Vec3* p : {&a, &b, &c})
-      for (int k = 0; k < 3; ++k) o.raw(static_cast<float>((*p)[k]));
+      for (int k = 0; k < 3; ++k) o.raw(to_float((*p)[k]));
     o.raw(std::uint16_t{0});
   }
   return std::move(o.data());

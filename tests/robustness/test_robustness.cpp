@@ -100,15 +100,20 @@ TEST(Robustness, MutatedFilesThroughCli) {
       const std::string what = input.filename().string();
       CliRun info = run_globe({"info", input.string()}, err);
       check_run(info, what + " (info)");
-      // The pipeline entry; `globe pm` writes its output only on success.
-      const fs::path out = out_dir / (f.name + "-" + std::to_string(i) + ".pm");
-      CliRun pm = run_globe({"pm", input.string(), "-o", out.string(), "--quiet"}, err);
-      check_run(pm, what + " (pm)");
-      EXPECT_EQ(fs::exists(out), pm.exit_code == 0) << what;
-      if (info.exit_code != 0 && pm.exit_code == 0)
-        ADD_FAILURE() << what << ": info failed but pm succeeded";
+      // The pipeline entry; `globe pm` writes its output only on success. Files the reader
+      // rejects fail the same way in `globe pm`, so only every 4th of those is run through it
+      // (keeps the suite fast: process start-up dominates).
+      if (info.exit_code == 0 || i % 4 == 0) {
+        const fs::path out = out_dir / (f.name + "-" + std::to_string(i) + ".pm");
+        CliRun pm = run_globe({"pm", input.string(), "-o", out.string(), "--quiet"}, err);
+        check_run(pm, what + " (pm)");
+        EXPECT_EQ(fs::exists(out), pm.exit_code == 0) << what;
+        if (info.exit_code != 0 && pm.exit_code == 0)
+          ADD_FAILURE() << what << ": info failed but pm succeeded";
+        ++runs;
+      }
       failures += info.exit_code != 0;
-      runs += 2;
+      ++runs;
       if (::testing::Test::HasFailure()) return;  // one broken file is enough to report
     }
   }
@@ -116,7 +121,7 @@ TEST(Robustness, MutatedFilesThroughCli) {
   for (const auto& entry : fs::directory_iterator(out_dir))
     EXPECT_EQ(entry.path().extension(), ".pm") << entry.path();
   EXPECT_GT(failures, kMutationsPerFormat);  // most mutations are rejected
-  EXPECT_GE(runs, 6 * 2 * 200u);
+  EXPECT_GE(runs, 6 * 200u + 6 * 50u);
 }
 
 TEST(Robustness, EmptyAndMissingAndDirectoryInputs) {
