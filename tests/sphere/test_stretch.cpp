@@ -153,6 +153,7 @@ TEST(Optimize, ImprovesDistortedMapAndKeepsEmbedding) {
       SphereOptimizeOptions o;
       o.method = method;
       o.stretch.direction = dir;
+      o.max_visits_per_vertex = 12;
       const double before = measure_stretch(m, s, o.stretch).stretch_efficiency;
       const auto r = optimize_sphere_map(m, s, o);
       const double after = measure_stretch(m, s, o.stretch).stretch_efficiency;

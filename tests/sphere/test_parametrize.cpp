@@ -1,0 +1,144 @@
+// parametrize_sphere (§3.5): embedding on procedural shapes and shipped models, efficiency above
+// measured thresholds, determinism across thread counts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "globe/core/error.h"
+#include "globe/mesh/io.h"
+#include "globe/mesh/shapes.h"
+#include "globe/sphere/parametrize.h"
+#include "support/fixtures.h"
+
+namespace globe {
+namespace {
+
+void expect_embedding(const Mesh& m, const SphereParamResult& r) {
+  ASSERT_EQ(r.sphere_points.size(), m.positions.size());
+  for (const Vec3& p : r.sphere_points) {
+    ASSERT_TRUE(p.allFinite());
+    EXPECT_NEAR(p.norm(), 1.0, 1e-12);
+  }
+  const StretchResult s = measure_stretch(m, r.sphere_points);
+  EXPECT_EQ(s.flipped_triangles, 0) << m.name;
+  EXPECT_EQ(r.flipped_triangles, 0) << m.name;
+  EXPECT_GT(s.min_spherical_area, 0.0) << m.name;
+  for (const Face& f : m.faces)
+    EXPECT_TRUE(is_positive_spherical_triangle(r.sphere_points[f[0]], r.sphere_points[f[1]],
+                                               r.sphere_points[f[2]], 0.0));
+  EXPECT_LT(std::abs(s.spherical_area / kFourPi - 1.0), 1e-6) << m.name;
+  EXPECT_GT(r.stretch_efficiency, 0.0);
+  EXPECT_LE(r.stretch_efficiency, 1.0);
+  EXPECT_NEAR(r.stretch_efficiency, s.stretch_efficiency, 1e-12);
+}
+
+TEST(Parametrize, PlatonicSolidsAndSpheres) {
+  for (const Mesh& m :
+       {shapes::tetrahedron(), shapes::octahedron(), shapes::cube(), shapes::icosahedron(),
+        shapes::icosphere(1), shapes::icosphere(3), shapes::uv_sphere(8, 40)}) {
+    SCOPED_TRACE(m.name);
+    const SphereParamResult r = parametrize_sphere(m, {.effort = 1});
+    expect_embedding(m, r);
+  }
+}
+
+TEST(Parametrize, RoundSphereIsNearlyIsometric) {
+  const Mesh m = shapes::icosphere(3);
+  const SphereParamResult r = parametrize_sphere(m);
+  expect_embedding(m, r);
+  EXPECT_GT(r.stretch_efficiency, 0.99);
+}
+
+TEST(Parametrize, ElongatedShapeKeepsEmbedding) {
+  Mesh m = shapes::icosphere(3);
+  for (Vec3& p : m.positions) p = Vec3(6.0 * p.x(), p.y(), 0.3 * p.z());
+  const SphereParamResult r = parametrize_sphere(m, {.effort = 0});
+  expect_embedding(m, r);
+  EXPECT_GT(r.stretch_efficiency, 0.3);
+}
+
+TEST(Parametrize, DeterministicAcrossThreadCounts) {
+  Mesh m = shapes::icosphere(4);  // 5120 faces: large enough for the parallel face loops
+  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y() + 0.3 * p.x() * p.x(), p.z());
+  const SphereParamResult a = parametrize_sphere(m, {.effort = 0, .threads = 1});
+  const SphereParamResult b = parametrize_sphere(m, {.effort = 0, .threads = 2});
+  ASSERT_EQ(a.sphere_points.size(), b.sphere_points.size());
+  for (std::size_t v = 0; v < a.sphere_points.size(); ++v)
+    ASSERT_EQ(a.sphere_points[v], b.sphere_points[v]) << v;
+  EXPECT_EQ(a.stretch_efficiency, b.stretch_efficiency);
+}
+
+TEST(Parametrize, PaperLineSearchMethodWorks) {
+  const Mesh m = shapes::icosphere(2);
+  SphereParamOptions o{.effort = 0};
+  o.method = VertexOptimizer::PaperLineSearch;
+  o.level_newton_iterations = 0;
+  o.final_newton_iterations = 0;
+  const SphereParamResult r = parametrize_sphere(m, o);
+  expect_embedding(m, r);
+  EXPECT_GT(r.stretch_efficiency, 0.9);
+}
+
+TEST(Parametrize, RejectsBadInput) {
+  EXPECT_THROW(parametrize_sphere(shapes::torus(12, 8)), Error);
+  EXPECT_THROW(parametrize_sphere(shapes::open_cone(8)), Error);
+  EXPECT_THROW(parametrize_sphere(shapes::icosahedron(), {.effort = 6}), Error);
+  try {
+    parametrize_sphere(shapes::icosahedron(), {.effort = -1});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("effort"), std::string::npos);
+  }
+}
+
+TEST(Parametrize, CancelThrows) {
+  const Mesh m = shapes::icosphere(2);
+  EXPECT_THROW(parametrize_sphere(m, {}, [](std::string_view, double) { return false; }), Error);
+}
+
+// The reference implementation's default effort reaches 0.433 on the cow; ours must too
+// (measured 0.4355).
+TEST(Parametrize, CowDefaultEffortBeatsReference) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  const Mesh m = read_mesh(test::shared_models_dir() / "cow.obj");
+  const SphereParamResult r = parametrize_sphere(m);
+  expect_embedding(m, r);
+  EXPECT_GE(r.stretch_efficiency, 0.433);
+}
+
+// Small shipped models at effort 0 (embedding on every one, including camel's and max-planck's
+// slivers); thresholds are measured values minus a margin.
+struct ModelCase {
+  const char* file;
+  double min_efficiency;
+};
+
+class ShippedModel : public ::testing::TestWithParam<ModelCase> {};
+
+TEST_P(ShippedModel, EmbeddingAndEfficiency) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  const ModelCase c = GetParam();
+  const Mesh m = read_mesh(test::shared_models_dir() / c.file);
+  const SphereParamResult r = parametrize_sphere(m, {.effort = 0});
+  expect_embedding(m, r);
+  EXPECT_GE(r.stretch_efficiency, c.min_efficiency) << c.file;
+}
+
+INSTANTIATE_TEST_SUITE_P(Small, ShippedModel,
+                         ::testing::Values(ModelCase{"knight.obj", 0.15},
+                                           ModelCase{"cow.obj", 0.28}, ModelCase{"spot.obj", 0.5},
+                                           ModelCase{"bunny-7k.obj", 0.65},
+                                           ModelCase{"dinosaur-4k.obj", 0.05},
+                                           ModelCase{"camel.obj", 0.01},
+                                           ModelCase{"max-planck.obj", 0.3}),
+                         [](const auto& info) {
+                           std::string n = info.param.file;
+                           n = n.substr(0, n.find('.'));
+                           for (char& ch : n)
+                             if (ch == '-') ch = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace globe
