@@ -1,12 +1,208 @@
-// `globe remesh`: placeholder until its stage lands.
+// `globe remesh MESH --domain tetra|octa|cube|flat-octa -n N -o DIR [--map NAME] [--param
+// PREFIX.ply] [--json]`: spherical remeshing into a geometry image (paper §4–§5,
+// remesh/remesh.h). Parametrizes first (sphere/parametrize.h) unless --param names the PREFIX.ply
+// written by `globe param` (per-vertex sx sy sz). DIR receives geometry.exr, geometry.npy,
+// normals.exr, remesh.ply, remesh.obj, preview.png, mask.png (if samples are invalid) and
+// report.json.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
 #include "cli_common.h"
+#include "globe/core/atomic_file.h"
 #include "globe/core/error.h"
+#include "globe/core/timer.h"
+#include "globe/mesh/io.h"
+#include "globe/mesh/validate.h"
+#include "globe/remesh/remesh.h"
+#include "globe/sphere/parametrize.h"
 
 namespace globe::cli {
 
+namespace {
+
+struct RemeshArgs {
+  std::string input;
+  std::string domain = "octa";
+  int n = 0;
+  std::string output;
+  std::string map = "optimized";
+  std::string param;
+  int effort = 2;
+  std::uint64_t seed = 1;
+  std::int64_t samples = 1'000'000;
+  bool no_metrics = false;
+  CommonFlags common;
+};
+
+int default_n(DomainType t) {
+  switch (t) {  // the paper's Table 3 sizes (about 65K unique samples each)
+    case DomainType::Tetrahedron:
+      return 181;
+    case DomainType::Cube:
+      return 104;
+    default:
+      return 128;
+  }
+}
+
+// Sphere points from the sx sy sz properties of a `globe param` PLY.
+std::vector<Vec3> read_param_points(const std::string& path, Mesh* mesh_out) {
+  ReadReport rep;
+  Mesh m = read_mesh(path, {}, &rep);
+  const auto& p = rep.vertex_properties;
+  if (!p.count("sx") || !p.count("sy") || !p.count("sz"))
+    throw_invalid_input(path +
+                        ": no per-vertex sx sy sz properties; pass the PREFIX.ply "
+                        "written by `globe param`");
+  std::vector<Vec3> s(m.positions.size());
+  for (std::size_t v = 0; v < s.size(); ++v) {
+    s[v] = Vec3(p.at("sx")[v], p.at("sy")[v], p.at("sz")[v]);
+    const double len = s[v].norm();
+    if (!(len > 0.5 && len < 2.0))
+      throw_invalid_input(path + ": sphere point of vertex " + std::to_string(v) +
+                          " is not a unit vector; re-run `globe param`");
+    s[v] /= len;
+  }
+  if (mesh_out) *mesh_out = std::move(m);
+  return s;
+}
+
+void run_remesh(const RemeshArgs& a) {
+  Stopwatch total, watch;
+  const DomainType type = parse_domain_type(a.domain);
+  RemeshOptions o;
+  o.domain = type;
+  o.n = a.n > 0 ? a.n : default_n(type);
+  o.map.kind = parse_domain_map_kind(a.map);
+  o.metrics = !a.no_metrics;
+  o.compare.samples = a.samples;
+  o.compare.seed = a.seed;
+  const Progress progress = make_progress_printer(a.common.quiet);
+
+  Mesh mesh;
+  std::vector<Vec3> sphere;
+  std::vector<std::string> notes;
+  double seconds_param = 0.0, stretch_sm_param = 0.0;
+  const Mesh raw = read_mesh(a.input);
+  if (!a.param.empty()) {
+    std::string ply = a.param;
+    if (ply.size() < 4 || ply.substr(ply.size() - 4) != ".ply") ply += ".ply";
+    Mesh param_mesh;
+    sphere = read_param_points(ply, &param_mesh);
+    if (param_mesh.n_vertices() == raw.n_vertices() && param_mesh.n_faces() == raw.n_faces()) {
+      mesh = raw;  // keeps the input's own attributes
+      mesh.faces = param_mesh.faces;
+    } else {
+      mesh = param_mesh;
+      notes.push_back("the parametrization's mesh differs from " + a.input +
+                      " (cleaned by globe param); remeshed the mesh stored in " + ply);
+    }
+  } else {
+    const PreparedMesh prepared = prepare_pipeline_input(raw);
+    mesh = prepared.mesh;
+    notes = prepared.notes;
+    SphereParamOptions po;
+    po.effort = a.effort;
+    po.seed = a.seed;
+    const SphereParamResult pr = parametrize_sphere(mesh, po, progress);
+    sphere = pr.sphere_points;
+    seconds_param = pr.seconds_total;
+    stretch_sm_param = pr.stretch_efficiency;
+  }
+  const double seconds_read = watch.seconds() - seconds_param;
+
+  const RemeshResult r = remesh_geometry_image(mesh, sphere, o, progress);
+  watch.reset();
+  write_remesh_files(a.output, r);
+  const double seconds_write = watch.seconds();
+
+  nlohmann::json j;
+  j["input"] = a.input;
+  j["input_vertices"] = mesh.n_vertices();
+  j["input_faces"] = mesh.n_faces();
+  j["domain"] = domain_name(type);
+  j["n"] = o.n;
+  j["map"] = domain_map_kind_name(o.map.kind);
+  j["grid"] = {{"width", r.grid.width}, {"height", r.grid.height}, {"charts", r.grid.charts}};
+  j["samples_total"] = r.grid.n_samples();
+  j["unique_vertices"] = r.remesh.mesh.n_vertices();
+  j["faces"] = r.remesh.mesh.n_faces();
+  j["invalid_samples"] = r.samples.invalid_samples;
+  j["unlocated_samples"] = r.samples.unlocated_samples;
+  j["dropped_faces"] = r.remesh.dropped_faces;
+  j["stretch_efficiency_sm"] =
+      r.stretch_efficiency_sm > 0 ? r.stretch_efficiency_sm : stretch_sm_param;
+  j["stretch_efficiency_ds"] = r.stretch_efficiency_ds;
+  j["stretch_efficiency_dm"] = r.stretch_dm.efficiency;
+  if (o.metrics) {
+    auto num = [](double v) {
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
+    j["psnr_db"] = num(r.accuracy.psnr_db);
+    j["rms_symmetric"] = r.accuracy.rms_symmetric;
+    j["rms_a_to_b"] = r.accuracy.rms_a_to_b;
+    j["rms_b_to_a"] = r.accuracy.rms_b_to_a;
+    j["hausdorff"] = r.accuracy.hausdorff;
+    j["bbox_diagonal"] = r.accuracy.bbox_diagonal;
+    j["metric_samples"] = r.accuracy.samples;
+  }
+  j["seconds"] = {{"read", seconds_read},           {"param", seconds_param},
+                  {"domain", r.seconds_domain},     {"locator", r.seconds_locator},
+                  {"sampling", r.seconds_sampling}, {"remesh", r.seconds_remesh},
+                  {"metrics", r.seconds_metrics},   {"write", seconds_write},
+                  {"total", total.seconds()}};
+  j["outputs"] = a.output;
+  j["notes"] = notes;
+  write_string_atomically(std::filesystem::path(a.output) / "report.json", j.dump(2) + "\n");
+  if (a.common.json) {
+    print_json(j);
+  } else {
+    std::printf("%s: %s n=%d -> %dx%d%s geometry image, remesh %d vertices, %d faces\n",
+                a.input.c_str(), domain_name(type).c_str(), o.n, r.grid.width, r.grid.height,
+                r.grid.charts > 1 ? "x6" : "", r.remesh.mesh.n_vertices(), r.remesh.mesh.n_faces());
+    std::printf("  stretch efficiency S->M %.3f, D->S %.3f, D->M %.3f\n",
+                j["stretch_efficiency_sm"].get<double>(), r.stretch_efficiency_ds,
+                r.stretch_dm.efficiency);
+    if (o.metrics)
+      std::printf("  PSNR %.2f dB (rms %.4g, hausdorff %.4g, bbox diagonal %.4g)\n",
+                  r.accuracy.psnr_db, r.accuracy.rms_symmetric, r.accuracy.hausdorff,
+                  r.accuracy.bbox_diagonal);
+    std::printf("  seconds: param %.2f, sampling %.2f, metrics %.2f, total %.2f\n", seconds_param,
+                r.seconds_locator + r.seconds_sampling, r.seconds_metrics, total.seconds());
+    std::printf(
+        "  wrote %s/{geometry.exr,geometry.npy,normals.exr,remesh.ply,remesh.obj,"
+        "preview.png,report.json}\n",
+        a.output.c_str());
+  }
+}
+
+}  // namespace
+
 void register_remesh_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("remesh", "(not implemented yet)");
-  sub->callback([] { throw_invalid_input("'globe remesh' is not implemented yet"); });
+  auto args = std::make_shared<RemeshArgs>();
+  auto* sub = app.add_subcommand(
+      "remesh", "Remesh a closed genus-0 mesh into a geometry image over a spherical domain");
+  sub->add_option("mesh", args->input, "Input mesh (OBJ, OFF, PLY, STL)")->required();
+  sub->add_option("--domain", args->domain, "tetra, octa (default), cube or flat-octa");
+  sub->add_option("-n", args->n,
+                  "Tessellation (n+1 samples per domain edge); default: the paper's sizes "
+                  "tetra 181, octa 128, cube 104, flat-octa 128")
+      ->check(CLI::Range(1, 4096));
+  sub->add_option("-o,--output", args->output, "Output directory")->required();
+  sub->add_option("--map", args->map,
+                  "D->S map: optimized (default), gnomonic, 2-slerp, arvo-turk, buss-fillmore, "
+                  "area, subdivision");
+  sub->add_option("--param", args->param,
+                  "Existing parametrization PREFIX.ply from `globe param` (skips parametrizing)");
+  sub->add_option("--effort", args->effort, "Parametrization effort 0..5 (default 2)")
+      ->check(CLI::Range(0, 5));
+  sub->add_option("--seed", args->seed, "Random seed (parametrization and metric samples)");
+  sub->add_option("--samples", args->samples, "Samples per side for PSNR (default 1000000)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 34));
+  sub->add_flag("--no-metrics", args->no_metrics, "Skip PSNR/rms/Hausdorff");
+  add_common_flags(sub, args->common);
+  sub->callback([args] { run_remesh(*args); });
 }
 
 }  // namespace globe::cli

@@ -1,0 +1,175 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "globe/core/error.h"
+#include "globe/mesh/shapes.h"
+#include "globe/remesh/image_io.h"
+#include "globe/remesh/lod.h"
+#include "globe/remesh/remesh.h"
+#include "remesh_test_util.h"
+#include "support/fixtures.h"
+
+namespace globe {
+namespace {
+
+struct Radial {
+  Mesh mesh;
+  std::vector<Vec3> sphere;
+};
+Radial ellipsoid() {
+  Radial c;
+  c.mesh = shapes::icosphere(3);
+  for (const Vec3& p : c.mesh.positions) c.sphere.push_back(p.normalized());
+  for (Vec3& p : c.mesh.positions) p = Vec3(1.3 * p.x(), 0.9 * p.y(), p.z());
+  c.mesh.name = "ellipsoid";
+  return c;
+}
+
+Index expected_vertices(DomainType t, int n) {
+  switch (t) {
+    case DomainType::Tetrahedron:
+      return 2 * n * n + 2;
+    case DomainType::Cube:
+      return 6 * n * n + 2;
+    default:
+      return 4 * n * n + 2;
+  }
+}
+
+RemeshOptions options(DomainType t, int n) {
+  RemeshOptions o;
+  o.domain = t;
+  o.n = n;
+  o.map.kind = DomainMapKind::Gnomonic;
+  o.compare.samples = 20000;
+  o.stretch_sm = false;
+  return o;
+}
+
+constexpr DomainType kDomains[] = {DomainType::Tetrahedron, DomainType::Octahedron,
+                                   DomainType::Cube, DomainType::FlatOctahedron};
+
+TEST(Remesh, EveryDomainGivesAClosedGenus0RemeshOfTheRightSize) {
+  const Radial c = ellipsoid();
+  for (DomainType t : kDomains)
+    for (int n : {1, 2, 3, 8}) {
+      RemeshOptions o = options(t, n);
+      o.metrics = false;
+      const RemeshResult r = remesh_geometry_image(c.mesh, c.sphere, o);
+      const std::string what = domain_name(t) + " n=" + std::to_string(n);
+      EXPECT_EQ(r.remesh.mesh.n_vertices(), expected_vertices(t, n)) << what;
+      EXPECT_EQ(r.remesh.mesh.n_faces(), 2 * expected_vertices(t, n) - 4) << what;
+      EXPECT_EQ(test::closed_genus0_problem(r.remesh.mesh), "") << what;
+      EXPECT_EQ(r.samples.unlocated_samples, 0) << what;
+      EXPECT_GT(r.stretch_dm.efficiency, 0.2) << what;
+      EXPECT_LE(r.stretch_dm.efficiency, 1.0 + 1e-12) << what;
+      EXPECT_GT(r.stretch_efficiency_ds, 0.2) << what;
+    }
+}
+
+TEST(Remesh, AccuracyGrowsWithNOnEveryDomain) {
+  const Radial c = ellipsoid();
+  for (DomainType t : kDomains) {
+    const double coarse = remesh_geometry_image(c.mesh, c.sphere, options(t, 4)).accuracy.psnr_db;
+    const double fine = remesh_geometry_image(c.mesh, c.sphere, options(t, 32)).accuracy.psnr_db;
+    EXPECT_GT(fine, coarse + 10.0) << domain_name(t);
+  }
+}
+
+TEST(Remesh, CubeQuadsAreSplitAlongTheShorterDiagonal) {
+  const Radial c = ellipsoid();
+  const RemeshResult r = remesh_geometry_image(c.mesh, c.sphere, options(DomainType::Cube, 6));
+  const auto& P = r.samples.positions;
+  // Each quad contributes 2 triangles sharing one diagonal; that diagonal is the shorter one.
+  std::size_t checked = 0;
+  for (const Quad& q : r.grid.quads) {
+    const double d02 = (P[q[0]] - P[q[2]]).norm(), d13 = (P[q[1]] - P[q[3]]).norm();
+    bool has02 = false;
+    for (const Face& f : r.remesh.sample_faces) {
+      int hits = 0;
+      for (Index v : f) hits += (v == q[0] || v == q[2]);
+      bool in_quad = true;
+      for (Index v : f) in_quad = in_quad && (v == q[0] || v == q[1] || v == q[2] || v == q[3]);
+      if (in_quad && hits == 2) has02 = true;
+    }
+    EXPECT_EQ(has02, d02 <= d13);
+    if (++checked == 40) break;
+  }
+}
+
+TEST(Remesh, RejectsBadInput) {
+  const Radial c = ellipsoid();
+  EXPECT_THROW(remesh_geometry_image(c.mesh, c.sphere, options(DomainType::Octahedron, 0)), Error);
+  std::vector<Vec3> wrong(c.sphere.begin(), c.sphere.end() - 2);
+  EXPECT_THROW(remesh_geometry_image(c.mesh, wrong, options(DomainType::Octahedron, 4)), Error);
+}
+
+TEST(Lod, EveryLevelIsClosedGenus0AndLevelOneIsThePolyhedron) {
+  const Radial c = ellipsoid();
+  for (DomainType t : kDomains) {
+    RemeshOptions o = options(t, 8);
+    o.metrics = false;
+    const RemeshResult r = remesh_geometry_image(c.mesh, c.sphere, o);
+    const std::vector<LodLevel> levels =
+        geometry_image_lod(r.grid, r.samples.positions, r.samples.valid, r.samples.normals);
+    ASSERT_EQ(levels.size(), 4u);
+    for (const LodLevel& l : levels) {
+      EXPECT_EQ(test::closed_genus0_problem(l.remesh.mesh), "") << domain_name(t) << l.n;
+      EXPECT_EQ(l.remesh.mesh.n_vertices(), expected_vertices(t, l.n));
+    }
+    const Mesh& base = levels.back().remesh.mesh;
+    if (t == DomainType::Tetrahedron) {
+      EXPECT_EQ(base.n_vertices(), 4);
+      EXPECT_EQ(base.n_faces(), 4);
+    } else if (t == DomainType::Cube) {
+      EXPECT_EQ(base.n_vertices(), 8);
+      EXPECT_EQ(base.n_faces(), 12);
+    } else {
+      EXPECT_EQ(base.n_vertices(), 6);
+      EXPECT_EQ(base.n_faces(), 8);
+    }
+    // Level n/2 samples are level-n samples: the same points as a direct remesh at n/2.
+    const RemeshResult half = remesh_geometry_image(c.mesh, c.sphere, options(t, 4));
+    EXPECT_EQ(levels[1].remesh.mesh.n_vertices(), half.remesh.mesh.n_vertices());
+    for (std::size_t s = 0; s < half.samples.positions.size(); ++s)
+      EXPECT_LT((levels[1].samples.positions[s] - half.samples.positions[s]).norm(), 1e-12);
+  }
+  const RemeshResult odd = remesh_geometry_image(c.mesh, c.sphere, options(DomainType::Cube, 6));
+  EXPECT_THROW(geometry_image_lod(odd.grid, odd.samples.positions), Error);
+}
+
+TEST(RemeshFiles, WritesEveryFileAndTheImagesHoldTheSamples) {
+  const Radial c = ellipsoid();
+  for (DomainType t : {DomainType::Cube, DomainType::Octahedron}) {
+    const RemeshResult r = remesh_geometry_image(c.mesh, c.sphere, options(t, 4));
+    const auto dir = test::temp_dir() / domain_name(t);
+    write_remesh_files(dir, r);
+    for (const char* f :
+         {"geometry.exr", "geometry.npy", "normals.exr", "remesh.ply", "remesh.obj", "preview.png"})
+      EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+    EXPECT_FALSE(std::filesystem::exists(dir / "mask.png"));  // no invalid samples
+    std::vector<std::int64_t> shape;
+    const std::vector<float> npy = read_npy(dir / "geometry.npy", shape);
+    if (t == DomainType::Cube)
+      EXPECT_EQ(shape, (std::vector<std::int64_t>{6, 5, 5, 3}));
+    else
+      EXPECT_EQ(shape, (std::vector<std::int64_t>{9, 9, 3}));
+    const FloatImage exr = read_exr(dir / "geometry.exr");
+    EXPECT_EQ(exr.width, r.grid.width * r.grid.charts);
+    EXPECT_EQ(exr.height, r.grid.height);
+    for (int ch = 0; ch < r.grid.charts; ++ch)
+      for (int j = 0; j < r.grid.height; ++j)
+        for (int i = 0; i < r.grid.width; ++i) {
+          const Index s = r.grid.index(ch, i, j);
+          const float* px = &exr.data[(std::size_t(j) * exr.width + ch * r.grid.width + i) * 4];
+          for (int k = 0; k < 3; ++k) {
+            EXPECT_EQ(px[k], static_cast<float>(r.samples.positions[s][k]));
+            EXPECT_EQ(npy[3 * s + k], static_cast<float>(r.samples.positions[s][k]));
+          }
+        }
+  }
+}
+
+}  // namespace
+}  // namespace globe
