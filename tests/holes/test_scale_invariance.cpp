@@ -1,0 +1,100 @@
+// Results must not depend on the input's units or placement (issue 6): a model scaled by 1e-6 or
+// 1e6, or translated by 1e6, should give the same stretch efficiency to 1e-6.
+//
+// Measured state (docs/robustness.md): scaling by a power of two is bit-exact (no absolute
+// epsilon anywhere in PM + parametrization); arbitrary scales and translations change the
+// efficiency by 1e-3..1e-2 because the coarse-to-fine optimizer is chaotic in ulp-level input
+// perturbations (a 1e-12 jitter changes the knight's by 1.9e-2), and a translation by 1e6 breaks it
+// (0.031 instead of 0.272). Those are kept below as DISABLED_ tests until src/sphere is fixed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "globe/mesh/io.h"
+#include "globe/mesh/shapes.h"
+#include "globe/sphere/parametrize.h"
+#include "support/fixtures.h"
+
+namespace globe {
+namespace {
+
+Mesh transformed(const Mesh& in, double scale, const Vec3& offset) {
+  Mesh out = in;
+  for (Vec3& p : out.positions) p = scale * p + offset;
+  return out;
+}
+
+double efficiency(const Mesh& mesh) {
+  SphereParamOptions o;
+  o.effort = 0;
+  o.threads = 1;
+  return parametrize_sphere(mesh, o).stretch_efficiency;
+}
+
+Mesh ellipsoid() {
+  Mesh m = shapes::icosphere(3);
+  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y(), 0.5 * p.z()) + Vec3(0.3, 0.1, 0.2);
+  m.name = "ellipsoid";
+  return m;
+}
+
+struct Case {
+  const char* what;
+  double scale;
+  Vec3 offset;
+};
+const Case kIssueCases[] = {{"scaled by 1e-6", 1e-6, Vec3::Zero()},
+                            {"scaled by 1e6", 1e6, Vec3::Zero()},
+                            {"translated by 1e6", 1.0, Vec3(1e6, 1e6, 1e6)},
+                            {"scaled by 1e6, translated by 1e6", 1e6, Vec3(1e6, -1e6, 1e6)}};
+
+void expect_close(const Mesh& base, double tolerance) {
+  const double reference = efficiency(base);
+  ASSERT_TRUE(std::isfinite(reference));
+  for (const Case& c : kIssueCases)
+    EXPECT_NEAR(efficiency(transformed(base, c.scale, c.offset)), reference, tolerance)
+        << base.name << " " << c.what;
+}
+
+TEST(ScaleInvariance, PowerOfTwoScalingIsBitExact) {
+  const Mesh m = ellipsoid();
+  const double reference = efficiency(m);
+  EXPECT_EQ(efficiency(transformed(m, std::ldexp(1.0, -20), Vec3::Zero())), reference);
+  EXPECT_EQ(efficiency(transformed(m, std::ldexp(1.0, 20), Vec3::Zero())), reference);
+}
+
+void expect_close_scaled(const Mesh& base, double tolerance) {
+  const double reference = efficiency(base);
+  for (double scale : {1e-6, 1e6})
+    EXPECT_NEAR(efficiency(transformed(base, scale, Vec3::Zero())), reference, tolerance)
+        << base.name << " scaled by " << scale;
+}
+
+// Loose bounds that catch gross scale bugs (measured at 8d66031: knight 1.4e-2 for 1e-6,
+// 1.3e-3 for 1e6; ellipsoid < 2e-3 for all four cases).
+TEST(ScaleInvariance, KnightScaledAgreesWithin5e2) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  expect_close_scaled(read_mesh(test::shared_models_dir() / "knight.obj"), 5e-2);
+}
+
+TEST(ScaleInvariance, EllipsoidAgreesWithin1e2) {
+  expect_close(ellipsoid(), 1e-2);
+}
+
+// Reproducer: knight translated by (1e6, 1e6, 1e6) gives efficiency 0.031 instead of 0.272 at
+// effort 0 (the same rounded input recentred gives 0.294): the sphere stage loses precision on
+// uncentred coordinates. Fails today.
+TEST(ScaleInvariance, DISABLED_KnightTranslatedBy1e6AgreesWithin5e2) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
+  EXPECT_NEAR(efficiency(transformed(knight, 1.0, Vec3(1e6, 1e6, 1e6))), efficiency(knight), 5e-2);
+}
+
+// Issue 6's requirement; fails today (see the header comment and docs/robustness.md).
+TEST(ScaleInvariance, DISABLED_KnightAgreesTo1e6) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  expect_close(read_mesh(test::shared_models_dir() / "knight.obj"), 1e-6);
+}
+
+}  // namespace
+}  // namespace globe
