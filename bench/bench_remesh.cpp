@@ -1,8 +1,10 @@
 // Remeshing benchmarks (issue 5): sampling a 257×257 octahedron geometry image from an already
 // parametrized bunny (target ≤ 0.2 s), `compare` with 10^6 samples per side (target ≤ 3 s), and
-// the whole remesh stage after parametrization. The bunny is parametrized once per run (effort 2).
+// the whole remesh stage after parametrization. The bunny is parametrized once per run (effort 2)
+// unless GLOBE_BUNNY_PARAM names an existing parametrization PLY.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "globe/gim/domain_grid.h"
@@ -28,8 +30,18 @@ const Bunny* bunny() {
     auto* out = new Bunny;
     const std::filesystem::path path = std::filesystem::path(GLOBE_SHARED_MODELS) / "bunny.obj";
     if (!std::filesystem::exists(path)) return static_cast<Bunny*>(nullptr);
-    out->mesh = globe::read_mesh(path);
-    out->sphere = globe::parametrize_sphere(out->mesh).sphere_points;
+    // GLOBE_BUNNY_PARAM=PREFIX.ply (from `globe param`) skips the minutes-long parametrization.
+    if (const char* ply = std::getenv("GLOBE_BUNNY_PARAM")) {
+      globe::ReadReport rep;
+      out->mesh = globe::read_mesh(ply, {}, &rep);
+      const auto& p = rep.vertex_properties;
+      for (std::size_t v = 0; v < out->mesh.positions.size(); ++v)
+        out->sphere.push_back(
+            globe::Vec3(p.at("sx")[v], p.at("sy")[v], p.at("sz")[v]).normalized());
+    } else {
+      out->mesh = globe::read_mesh(path);
+      out->sphere = globe::parametrize_sphere(out->mesh).sphere_points;
+    }
     out->grid = globe::make_domain_grid(globe::DomainType::Octahedron, 128);
     out->queries = globe::grid_sphere_points(out->grid, globe::DomainMap(out->grid.type));
     const globe::SurfaceSamples s = globe::sample_surface(out->mesh, out->sphere, out->queries);
