@@ -171,5 +171,28 @@ TEST(RemeshFiles, WritesEveryFileAndTheImagesHoldTheSamples) {
   }
 }
 
+TEST(RemeshFiles, InvalidSamplesGetAMaskChannelAndMaskPng) {
+  Radial c = ellipsoid();
+  c.mesh.hole_faces.assign(c.mesh.faces.size(), 0);
+  for (Index f = 0; f < c.mesh.n_faces(); ++f) {
+    const Face& t = c.mesh.faces[f];
+    if (c.sphere[t[0]].z() > 0.8 && c.sphere[t[1]].z() > 0.8 && c.sphere[t[2]].z() > 0.8)
+      c.mesh.hole_faces[f] = 1;
+  }
+  const RemeshResult r =
+      remesh_geometry_image(c.mesh, c.sphere, options(DomainType::Octahedron, 8));
+  ASSERT_GT(r.samples.invalid_samples, 0);
+  EXPECT_GT(r.remesh.dropped_faces, 0);
+  EXPECT_LT(r.remesh.mesh.n_vertices(), expected_vertices(DomainType::Octahedron, 8));
+  const auto dir = test::temp_dir();
+  write_remesh_files(dir, r);
+  EXPECT_TRUE(std::filesystem::exists(dir / "mask.png"));
+  const FloatImage exr = read_exr(dir / "geometry.exr");
+  for (Index s = 0; s < r.grid.n_samples(); ++s)
+    EXPECT_EQ(exr.data[4 * s + 3], r.samples.valid[s] ? 1.0f : 0.0f);
+  // Accuracy is measured against the input without its hole faces: still a close fit.
+  EXPECT_GT(r.accuracy.psnr_db, 30.0);
+}
+
 }  // namespace
 }  // namespace globe
