@@ -69,6 +69,7 @@ nlohmann::json table2(const DomainsFlags& f, const Progress& progress) {
 void write_obj(const std::string& path, const DomainTessellation& tess,
                const std::vector<Vec3>& sphere) {
   std::ostringstream out;
+  out.precision(12);
   out << "# globe domains: " << domain_name(tess.type) << " n=" << tess.n
       << " mapped to the sphere\n";
   for (const Vec3& p : sphere) out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
