@@ -12,6 +12,7 @@
 
 #include "globe/mesh/io.h"
 #include "globe/mesh/shapes.h"
+#include "globe/remesh/remesh.h"
 #include "globe/sphere/parametrize.h"
 #include "support/fixtures.h"
 
@@ -94,6 +95,33 @@ TEST(ScaleInvariance, DISABLED_KnightTranslatedBy1e6AgreesWithin5e2) {
 TEST(ScaleInvariance, DISABLED_KnightAgreesTo1e6) {
   GLOBE_REQUIRE_SHARED_MODELS();
   expect_close(read_mesh(test::shared_models_dir() / "knight.obj"), 1e-6);
+}
+
+}  // namespace
+}  // namespace globe
+
+namespace globe {
+namespace {
+
+// The remesh stage alone: with the same parametrization, scaling and translating the input must
+// not change PSNR (relative to the bounding-box diagonal) or the D→M stretch efficiency.
+TEST(ScaleInvariance, RemeshPsnrIsInvariantForAFixedParametrization) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
+  SphereParamOptions po;
+  po.effort = 0;
+  po.threads = 1;
+  const auto param = parametrize_sphere(knight, po);
+  RemeshOptions ro;
+  ro.n = 32;
+  const auto reference = remesh_geometry_image(knight, param.sphere_points, ro);
+  ASSERT_GT(reference.accuracy.psnr_db, 20.0);
+  for (const Case& c : kIssueCases) {
+    const auto r =
+        remesh_geometry_image(transformed(knight, c.scale, c.offset), param.sphere_points, ro);
+    EXPECT_NEAR(r.accuracy.psnr_db, reference.accuracy.psnr_db, 1e-6) << c.what;
+    EXPECT_NEAR(r.stretch_dm.efficiency, reference.stretch_dm.efficiency, 1e-6) << c.what;
+  }
 }
 
 }  // namespace
