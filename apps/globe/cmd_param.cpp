@@ -13,6 +13,7 @@
 #include "globe/mesh/io.h"
 #include "globe/mesh/validate.h"
 #include "globe/sphere/parametrize.h"
+#include "pipeline_input.h"
 
 namespace globe::cli {
 
@@ -25,6 +26,7 @@ struct ParamArgs {
   int threads = 0;
   std::uint64_t seed = 1;
   std::string method = "newton";
+  PipelineFlags pipeline;
   CommonFlags common;
 };
 
@@ -65,15 +67,20 @@ void run_param(const ParamArgs& a) {
   if (a.output.empty()) throw_invalid_input("globe param: -o PREFIX is required");
   ReadReport rep;
   const Mesh input = read_mesh(a.input, {}, &rep);
-  const PreparedMesh prepared = prepare_pipeline_input(input);
-  const Mesh& mesh = prepared.mesh;
+  // Holes (paper §5) are closed by faces flagged as holes; the added vertices come after the
+  // validated input's, so outputs for the input's vertices are a prefix of the results.
+  const PipelineInput pin = prepare_for_pipeline(input, a.pipeline);
+  const PreparedMesh& prepared = pin.prepared;
+  const Mesh& mesh = pin.mesh;
+  const Mesh& open_mesh = prepared.mesh;
   const bool same_numbering =
-      mesh.n_vertices() == input.n_vertices() && mesh.n_faces() == input.n_faces();
+      open_mesh.n_vertices() == input.n_vertices() && open_mesh.n_faces() == input.n_faces();
 
   SphereParamOptions o;
   o.effort = a.effort;
   o.threads = a.threads;
   o.seed = a.seed;
+  o.stretch.hole_face_weight = a.pipeline.hole_weight;
   if (a.method == "paper")
     o.method = VertexOptimizer::PaperLineSearch;
   else if (a.method != "newton")
@@ -84,14 +91,14 @@ void run_param(const ParamArgs& a) {
 
   // Outputs in the input's numbering (the prepared mesh differs only if the input had
   // unreferenced vertices or needed re-orientation; then the prepared mesh is written).
-  Mesh sphere_mesh = same_numbering ? input : mesh;
+  Mesh sphere_mesh = same_numbering ? input : open_mesh;
   Mesh ply_mesh = sphere_mesh;
   std::vector<Vec3> points(sphere_mesh.positions.size(), Vec3::UnitZ());
   if (same_numbering) {
     for (std::size_t v = 0; v < prepared.vertex_map.size(); ++v)
       points[prepared.vertex_map[v]] = r.sphere_points[v];
   } else {
-    points = r.sphere_points;
+    for (std::size_t v = 0; v < points.size(); ++v) points[v] = r.sphere_points[v];
   }
   sphere_mesh.positions = points;
   sphere_mesh.normals.clear();
@@ -133,7 +140,8 @@ void run_param(const ParamArgs& a) {
     j["seconds_total"] = total.seconds();
     j["threads"] = r.threads;
     j["outputs"] = {obj_path, ply_path};
-    j["notes"] = prepared.notes;
+    add_hole_report(j, pin);
+    j["notes"] = pin.notes;
     print_json(j);
   } else {
     std::printf("%s: %d vertices, %d faces\n", a.input.c_str(), mesh.n_vertices(), mesh.n_faces());
@@ -151,7 +159,7 @@ void run_param(const ParamArgs& a) {
 
 void register_param_command(CLI::App& app) {
   auto args = std::make_shared<ParamArgs>();
-  auto* sub = app.add_subcommand("param", "Spherical parametrization of a closed genus-0 mesh");
+  auto* sub = app.add_subcommand("param", "Spherical parametrization of a genus-0 mesh (holes are closed, paper §5)");
   sub->add_option("mesh", args->input, "Input mesh (OBJ, OFF, PLY, STL)")->required();
   sub->add_option("-o,--output", args->output,
                   "Output prefix: writes PREFIX.sphere.obj and PREFIX.ply")
@@ -163,6 +171,7 @@ void register_param_command(CLI::App& app) {
   sub->add_option("--seed", args->seed, "Random seed (results are deterministic for a seed)");
   sub->add_option("--method", args->method,
                   "Vertex optimizer: newton (default) or paper (random great-circle searches)");
+  add_pipeline_flags(sub, args->pipeline);
   add_common_flags(sub, args->common);
   sub->callback([args] { run_param(*args); });
 }

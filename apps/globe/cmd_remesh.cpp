@@ -16,6 +16,7 @@
 #include "globe/mesh/validate.h"
 #include "globe/remesh/remesh.h"
 #include "globe/sphere/parametrize.h"
+#include "pipeline_input.h"
 
 namespace globe::cli {
 
@@ -32,6 +33,7 @@ struct RemeshArgs {
   std::uint64_t seed = 1;
   std::int64_t samples = 1'000'000;
   bool no_metrics = false;
+  PipelineFlags pipeline;
   CommonFlags common;
 };
 
@@ -85,6 +87,7 @@ void run_remesh(const RemeshArgs& a) {
   std::vector<std::string> notes;
   double seconds_param = 0.0, stretch_sm_param = 0.0;
   const Mesh raw = read_mesh(a.input);
+  PipelineInput pin;
   if (!a.param.empty()) {
     std::string ply = a.param;
     if (ply.size() < 4 || ply.substr(ply.size() - 4) != ".ply") ply += ".ply";
@@ -98,13 +101,18 @@ void run_remesh(const RemeshArgs& a) {
       notes.push_back("the parametrization's mesh differs from " + a.input +
                       " (cleaned by globe param); remeshed the mesh stored in " + ply);
     }
+    if (!find_boundary_loops(mesh).empty())
+      throw_invalid_input(a.input +
+                          ": has boundary loops; --param works for closed meshes only, run "
+                          "`globe remesh` without --param to close the holes and parametrize");
   } else {
-    const PreparedMesh prepared = prepare_pipeline_input(raw);
-    mesh = prepared.mesh;
-    notes = prepared.notes;
+    pin = prepare_for_pipeline(raw, a.pipeline);
+    mesh = pin.mesh;
+    notes = pin.notes;
     SphereParamOptions po;
     po.effort = a.effort;
     po.seed = a.seed;
+    po.stretch.hole_face_weight = a.pipeline.hole_weight;
     const SphereParamResult pr = parametrize_sphere(mesh, po, progress);
     sphere = pr.sphere_points;
     seconds_param = pr.seconds_total;
@@ -128,6 +136,9 @@ void run_remesh(const RemeshArgs& a) {
   j["samples_total"] = r.grid.n_samples();
   j["unique_vertices"] = r.remesh.mesh.n_vertices();
   j["faces"] = r.remesh.mesh.n_faces();
+  add_hole_report(j, pin);
+  j["non_hole_vertices"] = r.remesh.mesh.n_vertices();
+  j["remesh_boundary_loops"] = static_cast<Index>(find_boundary_loops(r.remesh.mesh).size());
   j["invalid_samples"] = r.samples.invalid_samples;
   j["unlocated_samples"] = r.samples.unlocated_samples;
   j["dropped_faces"] = r.remesh.dropped_faces;
@@ -182,7 +193,7 @@ void run_remesh(const RemeshArgs& a) {
 void register_remesh_command(CLI::App& app) {
   auto args = std::make_shared<RemeshArgs>();
   auto* sub = app.add_subcommand(
-      "remesh", "Remesh a closed genus-0 mesh into a geometry image over a spherical domain");
+      "remesh", "Remesh a genus-0 mesh (holes closed, paper §5) into a geometry image over a spherical domain");
   sub->add_option("mesh", args->input, "Input mesh (OBJ, OFF, PLY, STL)")->required();
   sub->add_option("--domain", args->domain, "tetra, octa (default), cube or flat-octa");
   sub->add_option("-n", args->n,
@@ -201,6 +212,7 @@ void register_remesh_command(CLI::App& app) {
   sub->add_option("--samples", args->samples, "Samples per side for PSNR (default 1000000)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 34));
   sub->add_flag("--no-metrics", args->no_metrics, "Skip PSNR/rms/Hausdorff");
+  add_pipeline_flags(sub, args->pipeline);
   add_common_flags(sub, args->common);
   sub->callback([args] { run_remesh(*args); });
 }

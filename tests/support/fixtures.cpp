@@ -27,7 +27,12 @@ std::filesystem::path temp_dir() {
 }
 
 CommandResult run_cli(const std::string& args) {
-  auto dir = temp_dir() / "cli";
+  // Not under temp_dir(): that would wipe the files the test prepared for the command.
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "globe";
+  for (char& c : name)
+    if (c == '/') c = '_';
+  auto dir = std::filesystem::temp_directory_path() / ("globe-cli-" + name);
   std::filesystem::create_directories(dir);
   std::string out_path = (dir / "stdout").string(), err_path = (dir / "stderr").string();
   std::string command = std::string("'") + GLOBE_CLI + "' " + args + " >'" + out_path + "' 2>'" +

@@ -1,0 +1,40 @@
+// The pipeline entry shared by `globe param` and `globe remesh`: validation and repairs
+// (mesh/validate.h) bound to CLI flags, then hole filling (mesh/holes.h, paper §5) so that a
+// genus-0 surface with boundary loops is parametrized as a closed mesh whose added faces are
+// marked as holes and down-weighted by --hole-weight.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "globe/mesh/holes.h"
+#include "globe/mesh/validate.h"
+
+namespace globe::cli {
+
+struct PipelineFlags {
+  bool largest_component = false;
+  bool repair_degenerate = false;
+  double hole_weight = kDefaultHoleWeight;  ///< energy factor of hole faces (paper: 1e-6)
+};
+
+/// Adds --largest-component, --repair-degenerate and --hole-weight.
+void add_pipeline_flags(CLI::App* sub, PipelineFlags& flags);
+
+struct PipelineInput {
+  PreparedMesh prepared;     ///< the validated input (open if it had holes)
+  Mesh mesh;                 ///< what is parametrized: `prepared.mesh` with holes closed
+  Index boundary_loops = 0;  ///< holes closed
+  std::vector<Index> loop_lengths;
+  Index hole_faces = 0;      ///< faces added (flagged in mesh.hole_faces)
+  Index added_vertices = 0;  ///< vertices added after prepared.mesh's vertices
+  std::vector<std::string> notes;
+};
+
+/// Validates `raw` (throws one actionable line) and closes its holes.
+PipelineInput prepare_for_pipeline(const Mesh& raw, const PipelineFlags& flags);
+
+/// JSON fields boundary_loops, boundary_loop_lengths, hole_faces, added_vertices.
+void add_hole_report(nlohmann::json& j, const PipelineInput& in);
+
+}  // namespace globe::cli
