@@ -1,6 +1,6 @@
 // Mesh I/O and analysis speed: reading the shared bunny (2.4 MB OBJ) and igea (9.5 MB OBJ),
 // reading/writing binary PLY, analyze_mesh and prepare_pipeline_input. Targets (issue 2 / mesh
-// brief): bunny OBJ well under 0.5 s, igea OBJ under 1.5 s. Results: bench/RESULTS-mesh.md.
+// brief): bunny OBJ well under 0.5 s, igea OBJ under 1.5 s. Results: bench/RESULTS.md.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>

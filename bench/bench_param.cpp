@@ -1,6 +1,6 @@
 // Spherical parametrization benchmarks (issue 3): PM + parametrize_sphere on shipped models at
 // several efforts and thread counts, plus stretch evaluation throughput. Counters report the
-// stretch efficiency and the split PM / param seconds. Results: bench/RESULTS-sphere.md.
+// stretch efficiency and the split PM / param seconds. Results: bench/RESULTS.md.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>

@@ -1,7 +1,7 @@
 // Progressive-mesh construction speed (issue 2, Speed): bunny (69,630 faces), igea (268,686
 // faces), a scaling table at ~10K / 70K / 270K faces on real models (max-planck, bunny, igea) and
 // on icospheres (20K / 82K / 328K faces), plus a full PmRefiner pass and the .pm encode/decode.
-// Results: bench/RESULTS-pm.md.
+// Results: bench/RESULTS.md.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
