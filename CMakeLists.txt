@@ -71,6 +71,9 @@ foreach(src ${GLOBE_EXAMPLES})
   target_link_libraries(example_${name} PRIVATE globe::globe globe_warnings)
 endforeach()
 
+# Developer tools (tools/make_large_mesh: the 2M-face input of the large-mesh benchmark).
+add_subdirectory(tools)
+
 if(GLOBE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
