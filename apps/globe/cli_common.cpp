@@ -1,11 +1,11 @@
 #include "cli_common.h"
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <mutex>
-#include <unistd.h>
 
 namespace globe::cli {
 
@@ -66,6 +66,8 @@ Progress make_progress_printer(bool quiet) {
   };
 }
 
-void print_json(const nlohmann::json& report) { std::cout << report.dump(2) << std::endl; }
+void print_json(const nlohmann::json& report) {
+  std::cout << report.dump(2) << std::endl;
+}
 
 }  // namespace globe::cli

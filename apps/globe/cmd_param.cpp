@@ -159,7 +159,8 @@ void run_param(const ParamArgs& a) {
 
 void register_param_command(CLI::App& app) {
   auto args = std::make_shared<ParamArgs>();
-  auto* sub = app.add_subcommand("param", "Spherical parametrization of a genus-0 mesh (holes are closed, paper §5)");
+  auto* sub = app.add_subcommand(
+      "param", "Spherical parametrization of a genus-0 mesh (holes are closed, paper §5)");
   sub->add_option("mesh", args->input, "Input mesh (OBJ, OFF, PLY, STL)")->required();
   sub->add_option("-o,--output", args->output,
                   "Output prefix: writes PREFIX.sphere.obj and PREFIX.ply")

@@ -192,8 +192,9 @@ void run_remesh(const RemeshArgs& a) {
 
 void register_remesh_command(CLI::App& app) {
   auto args = std::make_shared<RemeshArgs>();
-  auto* sub = app.add_subcommand(
-      "remesh", "Remesh a genus-0 mesh (holes closed, paper §5) into a geometry image over a spherical domain");
+  auto* sub = app.add_subcommand("remesh",
+                                 "Remesh a genus-0 mesh (holes closed, paper §5) into a geometry "
+                                 "image over a spherical domain");
   sub->add_option("mesh", args->input, "Input mesh (OBJ, OFF, PLY, STL)")->required();
   sub->add_option("--domain", args->domain, "tetra, octa (default), cube or flat-octa");
   sub->add_option("-n", args->n,

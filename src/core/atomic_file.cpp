@@ -1,9 +1,9 @@
 #include "globe/core/atomic_file.h"
 
+#include <unistd.h>
 #include <atomic>
 #include <fstream>
 #include <system_error>
-#include <unistd.h>
 
 #include "globe/core/error.h"
 
@@ -15,9 +15,8 @@ void write_file_atomically(const fs::path& path,
                            const std::function<void(const fs::path& temp)>& write) {
   static std::atomic<unsigned> counter{0};
   // Keep the extension last: format writers (OpenMesh, stb) choose the format from it.
-  fs::path temp = path.parent_path() /
-                  (".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-                   path.filename().string());
+  fs::path temp = path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" +
+                                        std::to_string(counter++) + "-" + path.filename().string());
   try {
     write(temp);
   } catch (...) {

@@ -26,8 +26,8 @@ Mesh tetrahedron() {
 Mesh octahedron() {
   Mesh m;
   m.name = "octahedron";
-  m.positions = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
-                 Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  m.positions = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                 Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
   m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
              {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   return m;
@@ -53,14 +53,13 @@ Mesh icosahedron() {
   Mesh m;
   m.name = "icosahedron";
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  m.positions = {Vec3(-1, t, 0), Vec3(1, t, 0),  Vec3(-1, -t, 0), Vec3(1, -t, 0),
-                 Vec3(0, -1, t), Vec3(0, 1, t),  Vec3(0, -1, -t), Vec3(0, 1, -t),
-                 Vec3(t, 0, -1), Vec3(t, 0, 1),  Vec3(-t, 0, -1), Vec3(-t, 0, 1)};
+  m.positions = {Vec3(-1, t, 0), Vec3(1, t, 0), Vec3(-1, -t, 0), Vec3(1, -t, 0),
+                 Vec3(0, -1, t), Vec3(0, 1, t), Vec3(0, -1, -t), Vec3(0, 1, -t),
+                 Vec3(t, 0, -1), Vec3(t, 0, 1), Vec3(-t, 0, -1), Vec3(-t, 0, 1)};
   normalize_positions(m);
-  m.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-             {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-             {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-             {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  m.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+             {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   return m;
 }
 
@@ -104,7 +103,8 @@ Mesh uv_sphere(int rings, int segments) {
   m.positions.emplace_back(0, 0, -1);
   const Index south = m.n_vertices() - 1;
   auto ring_vertex = [&](int r, int s) { return 1 + (r - 1) * segments + (s % segments); };
-  for (int s = 0; s < segments; ++s) m.faces.push_back({0, ring_vertex(1, s), ring_vertex(1, s + 1)});
+  for (int s = 0; s < segments; ++s)
+    m.faces.push_back({0, ring_vertex(1, s), ring_vertex(1, s + 1)});
   for (int r = 1; r + 1 < rings; ++r) {
     for (int s = 0; s < segments; ++s) {
       Index a = ring_vertex(r, s), b = ring_vertex(r + 1, s), c = ring_vertex(r + 1, s + 1),

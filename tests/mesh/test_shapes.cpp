@@ -29,10 +29,11 @@ TEST(Shapes, PlatonicSolidsHaveEulerCharacteristicTwoAndOutwardOrientation) {
 TEST(AtomicFile, FailedWriteLeavesNoFile) {
   auto dir = test::temp_dir();
   auto path = dir / "out.txt";
-  EXPECT_THROW(write_file_atomically(path, [](const std::filesystem::path& temp) {
-                 write_string_atomically(temp, "partial");
-                 throw_io_error("simulated failure");
-               }),
+  EXPECT_THROW(write_file_atomically(path,
+                                     [](const std::filesystem::path& temp) {
+                                       write_string_atomically(temp, "partial");
+                                       throw_io_error("simulated failure");
+                                     }),
                Error);
   EXPECT_FALSE(std::filesystem::exists(path));
   EXPECT_TRUE(std::filesystem::is_empty(dir));

@@ -1,10 +1,10 @@
 #include "support/fixtures.h"
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace globe::test {
 
@@ -13,7 +13,9 @@ std::filesystem::path shared_models_dir() {
   return GLOBE_SHARED_MODELS;
 }
 
-std::filesystem::path data_dir() { return GLOBE_DATA_DIR; }
+std::filesystem::path data_dir() {
+  return GLOBE_DATA_DIR;
+}
 
 std::filesystem::path temp_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

@@ -27,9 +27,9 @@ CommandResult run_cli(const std::string& args);
 }  // namespace globe::test
 
 /// Skips the current test when ../shared/models is not there.
-#define GLOBE_REQUIRE_SHARED_MODELS()                                                     \
-  do {                                                                                    \
-    if (!std::filesystem::exists(::globe::test::shared_models_dir() / "manifest.json"))  \
+#define GLOBE_REQUIRE_SHARED_MODELS()                                                      \
+  do {                                                                                     \
+    if (!std::filesystem::exists(::globe::test::shared_models_dir() / "manifest.json"))    \
       GTEST_SKIP() << "../shared/models not found (" << ::globe::test::shared_models_dir() \
-                   << "); skipping the test on real models";                             \
+                   << "); skipping the test on real models";                               \
   } while (0)

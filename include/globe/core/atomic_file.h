@@ -11,7 +11,8 @@ namespace globe {
 
 /// Calls `write(temp_path)` to produce the file at a temporary path in the same directory, then
 /// renames it to `path`. If `write` throws, the temporary is removed and the exception rethrown.
-/// Throws globe::Error(IoError) if the rename fails or the destination is one of `protected_inputs`.
+/// Throws globe::Error(IoError) if the rename fails or the destination is one of
+/// `protected_inputs`.
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path& temp)>& write);
 

@@ -17,9 +17,9 @@ struct Mesh {
   std::vector<Face> faces;      ///< #F triangles, vertex indices in [0, #V), CCW seen from outside
 
   // Optional per-vertex attributes: each is either empty or has exactly #V entries.
-  std::vector<Vec3> normals;     ///< #V unit normals (empty if the file had none)
-  std::vector<Vec3f> colors;     ///< #V RGB in [0, 1]
-  std::vector<Vec2> texcoords;   ///< #V texture coordinates
+  std::vector<Vec3> normals;    ///< #V unit normals (empty if the file had none)
+  std::vector<Vec3f> colors;    ///< #V RGB in [0, 1]
+  std::vector<Vec2> texcoords;  ///< #V texture coordinates
 
   /// Either empty or #F entries; 1 marks a face added to close a hole (its stretch is down-weighted
   /// and remeshing ignores samples that land in it).

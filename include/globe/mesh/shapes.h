@@ -11,7 +11,8 @@ namespace globe::shapes {
 Mesh tetrahedron();
 /// Regular octahedron with vertices at ±x, ±y, ±z (6 vertices, 8 faces).
 Mesh octahedron();
-/// Cube [-1,1]^3 scaled to the unit sphere, each face split into 2 triangles (8 vertices, 12 faces).
+/// Cube [-1,1]^3 scaled to the unit sphere, each face split into 2 triangles (8 vertices, 12
+/// faces).
 Mesh cube();
 /// Regular icosahedron inscribed in the unit sphere (12 vertices, 20 faces).
 Mesh icosahedron();
