@@ -1,4 +1,5 @@
 #include "sphere/detail/global_newton.h"
+#include "sphere/detail/tangent_basis.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -16,17 +17,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
-
-void tangent_basis(const Vec3& p, Vec3& u, Vec3& w) {
-  const Vec3 a = p.cwiseAbs();
-  Vec3 e = Vec3::UnitX();
-  if (a.y() <= a.x() && a.y() <= a.z())
-    e = Vec3::UnitY();
-  else if (a.z() <= a.x() && a.z() <= a.y())
-    e = Vec3::UnitZ();
-  u = p.cross(e).normalized();
-  w = p.cross(u);
-}
 
 template <class F>
 void parallel_faces(Index n, int threads, const F& body) {

@@ -1,4 +1,5 @@
 #include "sphere/detail/relax.h"
+#include "sphere/detail/tangent_basis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,17 +10,6 @@ namespace globe::detail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-void tangent_basis(const Vec3& p, Vec3& u, Vec3& w) {
-  const Vec3 a = p.cwiseAbs();
-  Vec3 e = Vec3::UnitX();
-  if (a.y() <= a.x() && a.y() <= a.z())
-    e = Vec3::UnitY();
-  else if (a.z() <= a.x() && a.z() <= a.y())
-    e = Vec3::UnitZ();
-  u = p.cross(e).normalized();
-  w = p.cross(u);
-}
 
 }  // namespace
 
