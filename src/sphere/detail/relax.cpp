@@ -159,8 +159,18 @@ VertexRelaxer::Outcome VertexRelaxer::line_search(const Vec3& p) {
     double s = 0.05 * r;
     double f1 = f(s);
     double fa, fb, fc, a, b, c;
-    if (f1 < ecur) {
-      a = 0, fa = ecur, b = s, fb = f1;
+    // Downhill direction: +dir if the first step decreases, else -dir if that does; otherwise
+    // the current point already brackets a minimum on [-s, s].
+    double f_down = f1, fm = kInf;
+    if (!(f1 < ecur)) {
+      fm = f(-s);
+      if (fm < ecur) {
+        dir = -dir;
+        f_down = fm;
+      }
+    }
+    if (f_down < ecur) {
+      a = 0, fa = ecur, b = s, fb = f_down;
       c = 2 * s;
       fc = f(c);
       for (int k = 0; k < 20 && fc < fb; ++k) {
@@ -169,20 +179,7 @@ VertexRelaxer::Outcome VertexRelaxer::line_search(const Vec3& p) {
         fc = f(c);
       }
     } else {
-      const double fm = f(-s);
-      if (fm < ecur) {
-        dir = -dir;
-        a = 0, fa = ecur, b = s, fb = fm;
-        c = 2 * s;
-        fc = f(c);
-        for (int k = 0; k < 20 && fc < fb; ++k) {
-          a = b, fa = fb, b = c, fb = fc;
-          c = b + 1.618 * (b - a);
-          fc = f(c);
-        }
-      } else {
-        a = -s, fa = fm, b = 0, fb = ecur, c = s, fc = f1;
-      }
+      a = -s, fa = fm, b = 0, fb = ecur, c = s, fc = f1;
     }
     consider(b, fb);
     consider(c, fc);
