@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "globe/core/progress.h"
@@ -42,6 +43,12 @@ struct SphereParamOptions {
   ProgressiveMeshOptions pm = {};
   /// Rotate the result into the canonical orientation (see canonical_rotation()).
   bool canonical_orientation = true;
+  /// Beyond the paper (§7): optional anisotropic metric on the sphere. metric(s) returns T(s) as a
+  /// symmetric 3x3 matrix acting on the tangent plane at s (T s = 0); the optimized S→M energy
+  /// density becomes ½ tr(J T Jᵀ) instead of ½‖J‖² (J the Jacobian of S → M). With T = K Kᵀ, K
+  /// the Jacobian of a domain map D → S, this minimizes the stretch of D → M. Empty = identity
+  /// (the paper's metric). The reported efficiency is always the plain S → M one.
+  std::function<Mat3(const Vec3&)> sphere_metric;
 
   // Advanced overrides of the effort schedule (0 or -1 = take the value from `effort`).
   /// Global relaxation each time #V has grown by this factor (> 1).
