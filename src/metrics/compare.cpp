@@ -1,30 +1,21 @@
 #include "globe/metrics/compare.h"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
+#include "globe/metrics/triangle_bvh.h"
 
 namespace globe {
 namespace {
-
-using Kernel = CGAL::Simple_cartesian<double>;
-using Point = Kernel::Point_3;
-using Triangle = Kernel::Triangle_3;
-using TriangleIt = std::vector<Triangle>::const_iterator;
-using Primitive = CGAL::AABB_triangle_primitive<Kernel, TriangleIt>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 
 // splitmix64: tiny, fast, and good enough to place samples inside triangles.
 struct SplitMix {
@@ -58,20 +49,14 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
   check_faces(x, "mesh");
   check_faces(y, "mesh");
 
-  // Target surface Y: skip exactly degenerate faces (their points lie on neighbouring faces).
-  std::vector<Triangle> triangles;
-  triangles.reserve(y.faces.size());
-  for (Index f = 0; f < y.n_faces(); ++f) {
-    if (face_area(y, f) <= 0.0) continue;
-    const Face& t = y.faces[f];
-    auto p = [&](int k) {
-      const Vec3& v = y.positions[t[k]];
-      return Point(v.x(), v.y(), v.z());
-    };
-    triangles.emplace_back(p(0), p(1), p(2));
-  }
-  if (triangles.empty())
+  // Target surface Y: exactly degenerate faces are skipped (their points lie on neighbouring
+  // faces' edges).
+  std::optional<TriangleBvh> tree;
+  try {
+    tree.emplace(y.positions, y.faces);
+  } catch (const Error&) {
     throw_invalid_input("compare: mesh '" + y.name + "' has no face of positive area");
+  }
 
   // Per-face sample counts by cumulative rounding of the area share: exact total, stratified.
   const Index nf = x.n_faces();
@@ -92,10 +77,10 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
     first[nf] = options.samples;
   }
 
-  Tree tree(triangles.begin(), triangles.end());
-  tree.accelerate_distance_queries();
-  // One query before going parallel builds the lazy search structures on this thread.
-  (void)tree.closest_point(triangles.front().vertex(0));
+  // Faces with at least this many samples gather candidate triangles once for all of them, unless
+  // more than kSharedPerSample · count + kSharedBase triangles come near the face.
+  constexpr std::int64_t kMinSharedSamples = 3;
+  constexpr std::size_t kSharedPerSample = 16, kSharedBase = 64;
 
   // Fixed blocks of consecutive faces (independent of the thread count) → deterministic sums.
   constexpr std::int64_t kBlockSamples = 4096;
@@ -108,8 +93,8 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
 
   auto run_block = [&](std::size_t b) {
     double sq = 0.0, sum = 0.0, mx = 0.0;
-    bool have_hint = false;
-    Point hint;
+    Index hint = -1;
+    std::vector<std::pair<double, Index>> near;  // (distance to the face centre, slot)
     for (Index f = block_begin[b]; f < block_begin[b + 1]; ++f) {
       const std::int64_t count = first[f + 1] - first[f];
       if (count <= 0) continue;
@@ -118,23 +103,59 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
       const Vec3 e1 = x.positions[t[1]] - a, e2 = x.positions[t[2]] - a;
       SplitMix rng{options.seed * 0xD1B54A32D192ED03ull ^
                    (static_cast<std::uint64_t>(f) + 1) * 0x9E3779B97F4A7C15ull};
-      for (std::int64_t k = 0; k < count; ++k) {
+      auto next_sample = [&] {
         double r1 = rng.uniform(), r2 = rng.uniform();
         if (r1 + r2 > 1.0) {  // fold the unit square onto the triangle: area-uniform
           r1 = 1.0 - r1;
           r2 = 1.0 - r2;
         }
-        const Vec3 s = a + r1 * e1 + r2 * e2;
-        const Point q(s.x(), s.y(), s.z());
-        // The previous sample's closest point is a good hint: it bounds the search radius.
-        const Point c = have_hint ? tree.closest_point(q, hint) : tree.closest_point(q);
-        hint = c;
-        have_hint = true;
-        const double d2 = CGAL::squared_distance(q, c);
+        return Vec3(a + r1 * e1 + r2 * e2);
+      };
+      auto add = [&](double d2) {
         const double d = std::sqrt(d2);
         sq += d2;
         sum += d;
         mx = std::max(mx, d);
+      };
+      // Candidates shared by the face's samples: distance to Y is 1-Lipschitz, so for a sample s
+      // at |s − c| ≤ R from the centre c, d(s, Y) ≤ d(c, Y) + R, and its closest triangle T has
+      // d(c, T) ≤ d(c, Y) + 2R. Scanning those in order of d(c, T) stops at the first T with
+      // d(c, T) − |s − c| ≥ the best distance so far. Faces that are large against Y's triangles
+      // (too many candidates) query the hierarchy per sample instead.
+      near.clear();
+      bool shared = false;
+      Vec3 c = Vec3::Zero();
+      if (options.shared_candidates && count >= kMinSharedSamples) {
+        c = a + (e1 + e2) / 3.0;
+        const double radius = std::max({(a - c).norm(), (a + e1 - c).norm(), (a + e2 - c).norm()});
+        const ClosestPoint cc = tree->closest_point(c, hint);
+        hint = cc.slot;
+        const double reach = (std::sqrt(cc.squared_distance) + 2.0 * radius) * (1.0 + 1e-9);
+        shared = tree->triangles_within(c, reach, kSharedPerSample * count + kSharedBase, near);
+        shared = shared && !near.empty();
+        if (shared) std::sort(near.begin(), near.end());
+      }
+      for (std::int64_t k = 0; k < count; ++k) {
+        const Vec3 s = next_sample();
+        if (!shared) {
+          // The previous sample's closest triangle is a good hint: it bounds the search radius.
+          const ClosestPoint cp = tree->closest_point(s, hint);
+          hint = cp.slot;
+          add(cp.squared_distance);
+          continue;
+        }
+        const double rs = (s - c).norm();
+        double best2 = std::numeric_limits<double>::infinity(), best = best2;
+        for (const auto& [dc, slot] : near) {
+          // Lower bound d(s, T) ≥ d(c, T) − |s − c|, shrunk by a rounding margin.
+          if ((dc - rs) * (1.0 - 1e-12) > best) break;
+          const double d2 = tree->squared_distance_to(slot, s);
+          if (d2 < best2) {
+            best2 = d2;
+            best = std::sqrt(d2);
+          }
+        }
+        add(best2);
       }
     }
     block_sq[b] = sq;

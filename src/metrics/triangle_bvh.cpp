@@ -1,0 +1,258 @@
+#include "globe/metrics/triangle_bvh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "globe/core/error.h"
+
+namespace globe {
+namespace {
+
+constexpr std::int32_t kLeafSize = 4;
+
+struct Hit {
+  double d2;
+  double x, y, z;
+};
+
+// Closest point of the segment a + t·e, t ∈ [0, 1], to p (only used for slivers, see below).
+inline Hit closest_on_segment(double px, double py, double pz, double ax, double ay, double az,
+                              double ex, double ey, double ez) {
+  const double ee = ex * ex + ey * ey + ez * ez;
+  double t = ee > 0.0 ? ((px - ax) * ex + (py - ay) * ey + (pz - az) * ez) / ee : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  const double x = ax + t * ex, y = ay + t * ey, z = az + t * ez;
+  const double dx = px - x, dy = py - y, dz = pz - z;
+  return {dx * dx + dy * dy + dz * dz, x, y, z};
+}
+
+// Ericson, Real-Time Collision Detection §5.1.5: classify p against the Voronoi regions of the
+// vertices, edges and face of the triangle (a, a + ab, a + ac) with a handful of dot products.
+inline Hit closest_on_triangle(double px, double py, double pz, const double* t) {
+  const double ax = t[0], ay = t[1], az = t[2];
+  const double bx = t[3], by = t[4], bz = t[5];  // ab
+  const double cx = t[6], cy = t[7], cz = t[8];  // ac
+  auto result = [&](double x, double y, double z) {
+    const double dx = px - x, dy = py - y, dz = pz - z;
+    return Hit{dx * dx + dy * dy + dz * dz, x, y, z};
+  };
+  const double apx = px - ax, apy = py - ay, apz = pz - az;
+  const double d1 = bx * apx + by * apy + bz * apz;
+  const double d2 = cx * apx + cy * apy + cz * apz;
+  if (d1 <= 0.0 && d2 <= 0.0) return result(ax, ay, az);
+  const double bpx = apx - bx, bpy = apy - by, bpz = apz - bz;
+  const double d3 = bx * bpx + by * bpy + bz * bpz;
+  const double d4 = cx * bpx + cy * bpy + cz * bpz;
+  if (d3 >= 0.0 && d4 <= d3) return result(ax + bx, ay + by, az + bz);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+    const double v = d1 / (d1 - d3);
+    return result(ax + v * bx, ay + v * by, az + v * bz);
+  }
+  const double cpx = apx - cx, cpy = apy - cy, cpz = apz - cz;
+  const double d5 = bx * cpx + by * cpy + bz * cpz;
+  const double d6 = cx * cpx + cy * cpy + cz * cpz;
+  if (d6 >= 0.0 && d5 <= d6) return result(ax + cx, ay + cy, az + cz);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+    const double w = d2 / (d2 - d6);
+    return result(ax + w * cx, ay + w * cy, az + w * cz);
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return result(ax + bx + w * (cx - bx), ay + by + w * (cy - by), az + bz + w * (cz - bz));
+  }
+  const double sum = va + vb + vc;
+  if (!(sum > 0.0)) {
+    // A sliver so thin that rounding defeats the region tests: its closest point is on an edge.
+    Hit h = closest_on_segment(px, py, pz, ax, ay, az, bx, by, bz);
+    const Hit h2 = closest_on_segment(px, py, pz, ax, ay, az, cx, cy, cz);
+    if (h2.d2 < h.d2) h = h2;
+    const Hit h3 =
+        closest_on_segment(px, py, pz, ax + bx, ay + by, az + bz, cx - bx, cy - by, cz - bz);
+    if (h3.d2 < h.d2) h = h3;
+    return h;
+  }
+  const double v = vb / sum, w = vc / sum;
+  return result(ax + v * bx + w * cx, ay + v * by + w * cy, az + v * bz + w * cz);
+}
+
+}  // namespace
+
+TriangleBvh::TriangleBvh(std::span<const Vec3> positions, std::span<const Face> faces) {
+  const auto nv = static_cast<std::int64_t>(positions.size());
+  std::vector<std::int32_t> order;
+  std::vector<Vec3> centroid(faces.size());
+  order.reserve(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (Index v : faces[f])
+      if (v < 0 || v >= nv)
+        throw_invalid_input("closest-point hierarchy: face " + std::to_string(f) +
+                            " has vertex index " + std::to_string(v) + " outside [0, " +
+                            std::to_string(nv) + ")");
+    const Vec3& a = positions[faces[f][0]];
+    const Vec3& b = positions[faces[f][1]];
+    const Vec3& c = positions[faces[f][2]];
+    if (!((b - a).cross(c - a).squaredNorm() > 0.0)) continue;
+    centroid[f] = (a + b + c) / 3.0;
+    order.push_back(static_cast<std::int32_t>(f));
+  }
+  if (order.empty())
+    throw_invalid_input("closest-point hierarchy: none of the " + std::to_string(faces.size()) +
+                        " faces has positive area");
+  if (order.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
+    throw_invalid_input("closest-point hierarchy: too many faces (" + std::to_string(order.size()) +
+                        ")");
+  nodes_.reserve(2 * order.size() / kLeafSize + 2);
+  build(order, centroid, positions, faces, 0, static_cast<std::int32_t>(order.size()));
+  tri_.resize(order.size() * 9);
+  face_.resize(order.size());
+  for (std::size_t s = 0; s < order.size(); ++s) {
+    const Face& t = faces[order[s]];
+    const Vec3& a = positions[t[0]];
+    const Vec3 ab = positions[t[1]] - a, ac = positions[t[2]] - a;
+    double* d = &tri_[9 * s];
+    for (int k = 0; k < 3; ++k) {
+      d[k] = a[k];
+      d[3 + k] = ab[k];
+      d[6 + k] = ac[k];
+    }
+    face_[s] = order[s];
+  }
+}
+
+void TriangleBvh::build(std::vector<std::int32_t>& order, const std::vector<Vec3>& centroid,
+                        std::span<const Vec3> positions, std::span<const Face> faces,
+                        std::int32_t begin, std::int32_t end) {
+  const auto self = static_cast<std::int32_t>(nodes_.size());
+  nodes_.push_back({});
+  {
+    Node& node = nodes_.back();
+    for (int k = 0; k < 3; ++k) {
+      node.lo[k] = std::numeric_limits<double>::infinity();
+      node.hi[k] = -std::numeric_limits<double>::infinity();
+    }
+    for (std::int32_t i = begin; i < end; ++i)
+      for (Index v : faces[order[i]])
+        for (int k = 0; k < 3; ++k) {
+          node.lo[k] = std::min(node.lo[k], positions[v][k]);
+          node.hi[k] = std::max(node.hi[k], positions[v][k]);
+        }
+  }
+  if (end - begin <= kLeafSize) {
+    nodes_[self].first = begin;
+    nodes_[self].count = end - begin;
+    return;
+  }
+  Vec3 lo = centroid[order[begin]], hi = lo;
+  for (std::int32_t i = begin + 1; i < end; ++i) {
+    lo = lo.cwiseMin(centroid[order[i]]);
+    hi = hi.cwiseMax(centroid[order[i]]);
+  }
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  const std::int32_t mid = begin + (end - begin) / 2;
+  // Ties broken by face index, so the tree (hence every answer) is the same on every platform.
+  std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
+                   [&](std::int32_t x, std::int32_t y) {
+                     const double cx = centroid[x][axis], cy = centroid[y][axis];
+                     return cx < cy || (cx == cy && x < y);
+                   });
+  build(order, centroid, positions, faces, begin, mid);
+  const auto second = static_cast<std::int32_t>(nodes_.size());
+  build(order, centroid, positions, faces, mid, end);
+  nodes_[self].first = second;
+  nodes_[self].count = 0;
+}
+
+bool TriangleBvh::triangles_within(const Vec3& c, double radius, std::size_t limit,
+                                   std::vector<std::pair<double, Index>>& out) const {
+  const double px = c.x(), py = c.y(), pz = c.z(), r2 = radius * radius;
+  std::size_t found = 0;
+  std::int32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    const double dx = std::max(std::max(n.lo[0] - px, px - n.hi[0]), 0.0);
+    const double dy = std::max(std::max(n.lo[1] - py, py - n.hi[1]), 0.0);
+    const double dz = std::max(std::max(n.lo[2] - pz, pz - n.hi[2]), 0.0);
+    if (dx * dx + dy * dy + dz * dz > r2) continue;
+    if (n.count == 0) {
+      stack[top++] = n.first;
+      stack[top++] = static_cast<std::int32_t>(&n - nodes_.data()) + 1;
+      continue;
+    }
+    for (std::int32_t s = n.first; s < n.first + n.count; ++s) {
+      const double d2 = closest_on_triangle(px, py, pz, &tri_[9 * static_cast<std::size_t>(s)]).d2;
+      if (d2 > r2) continue;
+      if (++found > limit) return false;
+      out.emplace_back(std::sqrt(d2), s);
+    }
+  }
+  return true;
+}
+
+double TriangleBvh::squared_distance_to(Index slot, const Vec3& q) const {
+  return closest_on_triangle(q.x(), q.y(), q.z(), &tri_[9 * static_cast<std::size_t>(slot)]).d2;
+}
+
+ClosestPoint TriangleBvh::closest_point(const Vec3& q, Index hint) const {
+  const double px = q.x(), py = q.y(), pz = q.z();
+  auto box_d2 = [&](const Node& n) {
+    const double dx = std::max(std::max(n.lo[0] - px, px - n.hi[0]), 0.0);
+    const double dy = std::max(std::max(n.lo[1] - py, py - n.hi[1]), 0.0);
+    const double dz = std::max(std::max(n.lo[2] - pz, pz - n.hi[2]), 0.0);
+    return dx * dx + dy * dy + dz * dz;
+  };
+  Hit best{std::numeric_limits<double>::infinity(), 0.0, 0.0, 0.0};
+  std::int32_t best_slot = -1;
+  if (hint >= 0 && hint < n_triangles()) {
+    best = closest_on_triangle(px, py, pz, &tri_[9 * static_cast<std::size_t>(hint)]);
+    best_slot = static_cast<std::int32_t>(hint);
+  }
+  // Median splits keep the depth at ⌈log2(#T / 4)⌉ + 1 ≤ 32, and each level pushes ≤ 1 entry.
+  struct Entry {
+    std::int32_t node;
+    double d2;
+  };
+  Entry stack[64];
+  int top = 0;
+  stack[top++] = {0, box_d2(nodes_[0])};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.d2 >= best.d2) continue;
+    const Node& n = nodes_[e.node];
+    if (n.count > 0) {
+      for (std::int32_t s = n.first; s < n.first + n.count; ++s) {
+        if (s == best_slot) continue;
+        const Hit h = closest_on_triangle(px, py, pz, &tri_[9 * static_cast<std::size_t>(s)]);
+        if (h.d2 < best.d2) {
+          best = h;
+          best_slot = s;
+        }
+      }
+      continue;
+    }
+    const std::int32_t l = e.node + 1, r = n.first;
+    const double dl = box_d2(nodes_[l]), dr = box_d2(nodes_[r]);
+    if (dl <= dr) {
+      if (dr < best.d2) stack[top++] = {r, dr};
+      if (dl < best.d2) stack[top++] = {l, dl};
+    } else {
+      if (dl < best.d2) stack[top++] = {l, dl};
+      if (dr < best.d2) stack[top++] = {r, dr};
+    }
+  }
+  ClosestPoint out;
+  out.squared_distance = best.d2;
+  out.point = Vec3(best.x, best.y, best.z);
+  out.slot = best_slot;
+  out.face = face_[best_slot];
+  return out;
+}
+
+}  // namespace globe
