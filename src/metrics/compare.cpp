@@ -117,11 +117,13 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
         sum += d;
         mx = std::max(mx, d);
       };
-      // Candidates shared by the face's samples: distance to Y is 1-Lipschitz, so for a sample s
-      // at |s − c| ≤ R from the centre c, d(s, Y) ≤ d(c, Y) + R, and its closest triangle T has
-      // d(c, T) ≤ d(c, Y) + 2R. Scanning those in order of d(c, T) stops at the first T with
-      // d(c, T) − |s − c| ≥ the best distance so far. Faces that are large against Y's triangles
-      // (too many candidates) query the hierarchy per sample instead.
+      // Candidates shared by the face's samples. Let T_c be the triangle closest to the centre c.
+      // The distance to T_c (a convex set) is a convex function, so over the face it is at most
+      // U = max over the three corners; hence d(s, Y) ≤ U for every sample s, and the triangle T
+      // closest to s has d(c, T) ≤ d(s, T) + |s − c| ≤ U + R (R: the face's radius around c).
+      // Scanning those in order of d(c, T) stops at the first T with d(c, T) − |s − c| ≥ the best
+      // distance so far. Faces that are large against Y's triangles (too many candidates) query
+      // the hierarchy per sample instead.
       near.clear();
       bool shared = false;
       Vec3 c = Vec3::Zero();
@@ -130,7 +132,10 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
         const double radius = std::max({(a - c).norm(), (a + e1 - c).norm(), (a + e2 - c).norm()});
         const ClosestPoint cc = tree->closest_point(c, hint);
         hint = cc.slot;
-        const double reach = (std::sqrt(cc.squared_distance) + 2.0 * radius) * (1.0 + 1e-9);
+        const double u2 = std::max({tree->squared_distance_to(cc.slot, a),
+                                    tree->squared_distance_to(cc.slot, a + e1),
+                                    tree->squared_distance_to(cc.slot, a + e2)});
+        const double reach = (std::sqrt(u2) + radius) * (1.0 + 1e-9);
         shared = tree->triangles_within(c, reach, kSharedPerSample * count + kSharedBase, near);
         shared = shared && !near.empty();
         if (shared) std::sort(near.begin(), near.end());
@@ -149,7 +154,7 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
         for (const auto& [dc, slot] : near) {
           // Lower bound d(s, T) ≥ d(c, T) − |s − c|, shrunk by a rounding margin.
           if ((dc - rs) * (1.0 - 1e-12) > best) break;
-          const double d2 = tree->squared_distance_to(slot, s);
+          const double d2 = tree->squared_distance_to(slot, s, best2);
           if (d2 < best2) {
             best2 = d2;
             best = std::sqrt(d2);

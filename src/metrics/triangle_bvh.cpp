@@ -80,6 +80,13 @@ inline Hit closest_on_triangle(double px, double py, double pz, const double* t)
   return result(ax + v * bx + w * cx, ay + v * by + w * cy, az + v * bz + w * cz);
 }
 
+inline double box_squared_distance(const double* b, double px, double py, double pz) {
+  const double dx = std::max(std::max(b[0] - px, px - b[3]), 0.0);
+  const double dy = std::max(std::max(b[1] - py, py - b[4]), 0.0);
+  const double dz = std::max(std::max(b[2] - pz, pz - b[5]), 0.0);
+  return dx * dx + dy * dy + dz * dz;
+}
+
 }  // namespace
 
 TriangleBvh::TriangleBvh(std::span<const Vec3> positions, std::span<const Face> faces) {
@@ -109,6 +116,7 @@ TriangleBvh::TriangleBvh(std::span<const Vec3> positions, std::span<const Face> 
   nodes_.reserve(2 * order.size() / kLeafSize + 2);
   build(order, centroid, positions, faces, 0, static_cast<std::int32_t>(order.size()));
   tri_.resize(order.size() * 9);
+  box_.resize(order.size() * 6);
   face_.resize(order.size());
   for (std::size_t s = 0; s < order.size(); ++s) {
     const Face& t = faces[order[s]];
@@ -119,6 +127,8 @@ TriangleBvh::TriangleBvh(std::span<const Vec3> positions, std::span<const Face> 
       d[k] = a[k];
       d[3 + k] = ab[k];
       d[6 + k] = ac[k];
+      box_[6 * s + k] = std::min({a[k], a[k] + ab[k], a[k] + ac[k]});
+      box_[6 * s + 3 + k] = std::max({a[k], a[k] + ab[k], a[k] + ac[k]});
     }
     face_[s] = order[s];
   }
@@ -196,8 +206,11 @@ bool TriangleBvh::triangles_within(const Vec3& c, double radius, std::size_t lim
   return true;
 }
 
-double TriangleBvh::squared_distance_to(Index slot, const Vec3& q) const {
-  return closest_on_triangle(q.x(), q.y(), q.z(), &tri_[9 * static_cast<std::size_t>(slot)]).d2;
+double TriangleBvh::squared_distance_to(Index slot, const Vec3& q, double bound) const {
+  const double px = q.x(), py = q.y(), pz = q.z();
+  const double box2 = box_squared_distance(&box_[6 * static_cast<std::size_t>(slot)], px, py, pz);
+  if (box2 >= bound) return box2;
+  return closest_on_triangle(px, py, pz, &tri_[9 * static_cast<std::size_t>(slot)]).d2;
 }
 
 ClosestPoint TriangleBvh::closest_point(const Vec3& q, Index hint) const {

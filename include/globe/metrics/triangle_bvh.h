@@ -7,6 +7,7 @@
 // hint.
 #pragma once
 
+#include <limits>
 #include <span>
 #include <utility>
 #include <vector>
@@ -43,8 +44,10 @@ class TriangleBvh {
                         std::vector<std::pair<double, Index>>& out) const;
 
   /// Squared distance from q to the triangle in `slot` (a slot of ClosestPoint or
-  /// triangles_within; 0 ≤ slot < n_triangles(), unchecked).
-  double squared_distance_to(Index slot, const Vec3& q) const;
+  /// triangles_within; 0 ≤ slot < n_triangles(), unchecked). Exact when below `bound`; otherwise
+  /// some value ≥ `bound` (a box test may then skip the exact computation).
+  double squared_distance_to(Index slot, const Vec3& q,
+                             double bound = std::numeric_limits<double>::infinity()) const;
 
   /// Triangles in the hierarchy (faces of positive area).
   Index n_triangles() const { return static_cast<Index>(face_.size()); }
@@ -62,6 +65,7 @@ class TriangleBvh {
 
   std::vector<Node> nodes_;
   std::vector<double> tri_;  // 9 doubles per slot: a, b − a, c − a
+  std::vector<double> box_;  // 6 doubles per slot: the triangle's bounding box (lo, hi)
   std::vector<Index> face_;  // original face index per slot
 };
 
