@@ -1,7 +1,8 @@
 // `globe param MESH -o PREFIX [--effort N] [--threads N] [--seed N] [--json] [--quiet]`:
 // spherical parametrization (paper §3, sphere/parametrize.h). Writes PREFIX.sphere.obj (the
 // input's faces in input order, every vertex replaced by its unit-sphere point) and PREFIX.ply
-// (the input mesh with per-vertex float properties sx sy sz), both atomically.
+// (the input mesh with per-vertex float properties sx sy sz; for an input with holes the closed
+// mesh: input vertices and faces, then the added ones), both atomically.
 #include <unistd.h>
 #include <chrono>
 #include <cstdio>
@@ -107,13 +108,23 @@ void run_param(const ParamArgs& a) {
   const std::string obj_path = a.output + ".sphere.obj";
   const std::string ply_path = a.output + ".ply";
   write_mesh(sphere_mesh, obj_path);
+  // With holes, PREFIX.ply stores the closed mesh (the input's vertices, then the added ones; the
+  // input's faces, then the hole faces), so `globe remesh --param` has every sphere point.
+  std::vector<Vec3> ply_points = points;
+  if (pin.hole_faces > 0) {
+    std::vector<Index> to_output;
+    ply_mesh = closed_mesh_in_output_numbering(input, pin, &to_output);
+    ply_points.assign(ply_mesh.positions.size(), Vec3::UnitZ());
+    for (std::size_t v = 0; v < to_output.size(); ++v)
+      ply_points[to_output[v]] = r.sphere_points[v];
+  }
   WriteOptions wo;
   wo.binary = true;
-  std::vector<double> sx(points.size()), sy(points.size()), sz(points.size());
-  for (std::size_t v = 0; v < points.size(); ++v) {
-    sx[v] = points[v].x();
-    sy[v] = points[v].y();
-    sz[v] = points[v].z();
+  std::vector<double> sx(ply_points.size()), sy(ply_points.size()), sz(ply_points.size());
+  for (std::size_t v = 0; v < ply_points.size(); ++v) {
+    sx[v] = ply_points[v].x();
+    sy[v] = ply_points[v].y();
+    sz[v] = ply_points[v].z();
   }
   wo.vertex_properties = {{"sx", sx}, {"sy", sy}, {"sz", sz}};
   write_mesh(ply_mesh, ply_path, wo);

@@ -3,7 +3,9 @@
 // remesh/remesh.h). Parametrizes first (sphere/parametrize.h) unless --param names the PREFIX.ply
 // written by `globe param` (per-vertex sx sy sz). DIR receives geometry.exr, geometry.npy,
 // normals.exr, remesh.ply, remesh.obj, preview.png, mask.png (if samples are invalid) and
-// report.json.
+// report.json. An open input's holes are closed as `globe param` closes them (deterministic), and
+// its PREFIX.ply holds the closed mesh. --modulate-metric (beyond the paper, §7) parametrizes with
+// the D → S map's metric so that the stretch of D → M is minimized directly.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -29,6 +31,7 @@ struct RemeshArgs {
   std::string output;
   std::string map = "optimized";
   std::string param;
+  bool modulate_metric = false;
   int effort = 2;
   std::uint64_t seed = 1;
   std::int64_t samples = 1'000'000;
@@ -87,32 +90,63 @@ void run_remesh(const RemeshArgs& a) {
   std::vector<std::string> notes;
   double seconds_param = 0.0, stretch_sm_param = 0.0;
   const Mesh raw = read_mesh(a.input);
-  PipelineInput pin;
+  // The same validation and (deterministic) hole filling as `globe param`, so an open input is
+  // remeshed as exactly the closed mesh that was parametrized.
+  PipelineInput pin = prepare_for_pipeline(raw, a.pipeline);
+  notes = pin.notes;
+  o.modulate_metric = a.modulate_metric;
   if (!a.param.empty()) {
     std::string ply = a.param;
     if (ply.size() < 4 || ply.substr(ply.size() - 4) != ".ply") ply += ".ply";
     Mesh param_mesh;
     sphere = read_param_points(ply, &param_mesh);
-    if (param_mesh.n_vertices() == raw.n_vertices() && param_mesh.n_faces() == raw.n_faces()) {
-      mesh = raw;  // keeps the input's own attributes
-      mesh.faces = param_mesh.faces;
-    } else {
-      mesh = param_mesh;
-      notes.push_back("the parametrization's mesh differs from " + a.input +
-                      " (cleaned by globe param); remeshed the mesh stored in " + ply);
+    if (a.modulate_metric) {
+      notes.push_back(
+          "--modulate-metric has no effect with --param (the parametrization is given); run "
+          "without --param to parametrize with the D->M-modulated metric");
+      o.modulate_metric = false;
     }
-    if (!find_boundary_loops(mesh).empty())
-      throw_invalid_input(a.input +
-                          ": has boundary loops; --param works for closed meshes only, run "
-                          "`globe remesh` without --param to close the holes and parametrize");
+    if (pin.hole_faces == 0) {
+      if (param_mesh.n_vertices() == raw.n_vertices() && param_mesh.n_faces() == raw.n_faces()) {
+        mesh = raw;  // keeps the input's own attributes
+        mesh.faces = param_mesh.faces;
+      } else {
+        mesh = param_mesh;
+        notes.push_back("the parametrization's mesh differs from " + a.input +
+                        " (cleaned by globe param); remeshed the mesh stored in " + ply);
+      }
+      if (!find_boundary_loops(mesh).empty())
+        throw_invalid_input(ply + ": has boundary loops but " + a.input +
+                            " is closed; pass the PREFIX.ply that `globe param` wrote for it");
+    } else {
+      // PREFIX.ply of an open input holds the closed mesh: input vertices and faces, then those
+      // added by the hole filling, which is re-run here and must give the same faces.
+      mesh = closed_mesh_in_output_numbering(raw, pin);
+      if (param_mesh.n_vertices() == pin.prepared.mesh.n_vertices() &&
+          param_mesh.n_vertices() != mesh.n_vertices())
+        throw_invalid_input(ply + ": holds only the " + std::to_string(param_mesh.n_vertices()) +
+                            " vertices of the open surface, not the " +
+                            std::to_string(mesh.n_vertices()) +
+                            " of the closed one (written by an older globe param); re-run "
+                            "`globe param` on " +
+                            a.input);
+      if (param_mesh.n_vertices() != mesh.n_vertices() || param_mesh.faces != mesh.faces)
+        throw_invalid_input(
+            ply + ": is not the parametrization of " + a.input + " with its " +
+            std::to_string(pin.boundary_loops) + " hole(s) closed (" +
+            std::to_string(param_mesh.n_vertices()) + " vertices, " +
+            std::to_string(param_mesh.n_faces()) + " faces; expected " +
+            std::to_string(mesh.n_vertices()) + ", " + std::to_string(mesh.n_faces()) +
+            "); re-run `globe param` on it with the same --hole-weight/--largest-component/"
+            "--repair-degenerate flags");
+    }
   } else {
-    pin = prepare_for_pipeline(raw, a.pipeline);
     mesh = pin.mesh;
-    notes = pin.notes;
     SphereParamOptions po;
     po.effort = a.effort;
     po.seed = a.seed;
     po.stretch.hole_face_weight = a.pipeline.hole_weight;
+    po = remesh_param_options(o, po);
     const SphereParamResult pr = parametrize_sphere(mesh, po, progress);
     sphere = pr.sphere_points;
     seconds_param = pr.seconds_total;
@@ -132,6 +166,7 @@ void run_remesh(const RemeshArgs& a) {
   j["domain"] = domain_name(type);
   j["n"] = o.n;
   j["map"] = domain_map_kind_name(o.map.kind);
+  j["modulate_metric"] = o.modulate_metric;
   j["grid"] = {{"width", r.grid.width}, {"height", r.grid.height}, {"charts", r.grid.charts}};
   j["samples_total"] = r.grid.n_samples();
   j["unique_vertices"] = r.remesh.mesh.n_vertices();
@@ -207,6 +242,9 @@ void register_remesh_command(CLI::App& app) {
                   "area, subdivision");
   sub->add_option("--param", args->param,
                   "Existing parametrization PREFIX.ply from `globe param` (skips parametrizing)");
+  sub->add_flag("--modulate-metric", args->modulate_metric,
+                "Beyond the paper: parametrize minimizing the stretch of D->M (the sphere metric "
+                "modulated by the domain map) instead of S->M; ignored with --param");
   sub->add_option("--effort", args->effort, "Parametrization effort 0..5 (default 2)")
       ->check(CLI::Range(0, 5));
   sub->add_option("--seed", args->seed, "Random seed (parametrization and metric samples)");

@@ -38,6 +38,32 @@ PipelineInput prepare_for_pipeline(const Mesh& raw, const PipelineFlags& flags) 
   return in;
 }
 
+Mesh closed_mesh_in_output_numbering(const Mesh& raw, const PipelineInput& in,
+                                     std::vector<Index>* to_output) {
+  const Mesh& open = in.prepared.mesh;
+  const Index nv = in.mesh.n_vertices();
+  std::vector<Index> map(nv);
+  for (Index v = 0; v < nv; ++v) map[v] = v;
+  const bool same_numbering =
+      open.n_vertices() == raw.n_vertices() && open.n_faces() == raw.n_faces();
+  if (same_numbering)
+    for (std::size_t v = 0; v < in.prepared.vertex_map.size(); ++v)
+      map[v] = in.prepared.vertex_map[v];
+  Mesh out = in.mesh;
+  auto permute = [&](auto& dst, const auto& src) {
+    if (src.size() != static_cast<std::size_t>(nv)) return;
+    for (Index v = 0; v < nv; ++v) dst[map[v]] = src[v];
+  };
+  permute(out.positions, in.mesh.positions);
+  permute(out.normals, in.mesh.normals);
+  permute(out.colors, in.mesh.colors);
+  permute(out.texcoords, in.mesh.texcoords);
+  for (Face& f : out.faces)
+    for (Index& v : f) v = map[v];
+  if (to_output) *to_output = std::move(map);
+  return out;
+}
+
 void add_hole_report(nlohmann::json& j, const PipelineInput& in) {
   j["boundary_loops"] = in.boundary_loops;
   j["boundary_loop_lengths"] = in.loop_lengths;

@@ -34,6 +34,15 @@ struct PipelineInput {
 /// Validates `raw` (throws one actionable line) and closes its holes.
 PipelineInput prepare_for_pipeline(const Mesh& raw, const PipelineFlags& flags);
 
+/// The closed mesh `in.mesh` in the numbering `globe param` writes (its PREFIX.ply): when the
+/// validated mesh kept `raw`'s vertex and face counts, vertex v < #V(raw) of in.mesh becomes
+/// in.prepared.vertex_map[v] and the vertices added by hole filling keep their indices after
+/// raw's; otherwise in.mesh unchanged. Faces (input faces, then hole faces, flags kept) and the
+/// per-vertex attributes are renumbered alike. `to_output` (optional) receives the #V(in.mesh)
+/// map from in.mesh's vertices to the returned mesh's.
+Mesh closed_mesh_in_output_numbering(const Mesh& raw, const PipelineInput& in,
+                                     std::vector<Index>* to_output = nullptr);
+
 /// JSON fields boundary_loops, boundary_loop_lengths, hole_faces, added_vertices.
 void add_hole_report(nlohmann::json& j, const PipelineInput& in);
 

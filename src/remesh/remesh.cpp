@@ -6,11 +6,19 @@
 
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
+#include "globe/domain/metric_field.h"
 #include "globe/mesh/io.h"
 #include "globe/remesh/image_io.h"
 #include "globe/sphere/stretch.h"
 
 namespace globe {
+
+SphereParamOptions remesh_param_options(const RemeshOptions& options, SphereParamOptions base) {
+  if (!options.modulate_metric) return base;
+  base.sphere_metric = DomainMetricField(DomainMap(options.domain, options.map));
+  base.canonical_orientation = false;
+  return base;
+}
 
 RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> sphere_points,
                                    const RemeshOptions& options, const Progress& progress) {

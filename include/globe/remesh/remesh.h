@@ -6,7 +6,8 @@
 //   weld grid duplicates (DomainGrid::unique_id), triangles as the domain dictates, cube and
 //   flat-octa quads split along the shorter diagonal on the sampled surface.
 // The remesh of a closed input is a closed genus-0 2-manifold; samples in hole faces are invalid
-// and the faces touching them are dropped.
+// and the faces touching them are dropped. Beyond the paper: remesh_param_options lets the
+// parametrization minimize the stretch of D → M directly (domain/metric_field.h).
 #pragma once
 
 #include <cstdint>
@@ -20,6 +21,7 @@
 #include "globe/metrics/compare.h"
 #include "globe/metrics/stretch_dm.h"
 #include "globe/remesh/sample.h"
+#include "globe/sphere/parametrize.h"
 
 namespace globe {
 
@@ -53,7 +55,18 @@ struct RemeshOptions {
   bool metrics = true;     ///< compute PSNR / rms / Hausdorff against the input (costs ~1 s)
   CompareOptions compare;  ///< samples and seed of the accuracy measurement
   bool stretch_sm = true;  ///< measure the S → M efficiency of the parametrization
+  /// Beyond the paper (§7): when the pipeline parametrizes for this remesh, minimize the stretch
+  /// of D → M instead of S → M by modulating the sphere optimizer's metric with this domain's
+  /// D → S map (remesh_param_options). remesh_geometry_image itself ignores it.
+  bool modulate_metric = false;
 };
+
+/// Parametrization options for remeshing over options.domain: `base`, plus, when
+/// options.modulate_metric, sphere_metric = the DomainMetricField (domain/metric_field.h) of the
+/// D → S map options.domain / options.map, and canonical_orientation = false (rotating the sphere
+/// after the optimization would misalign it from the map the metric came from). Throws what
+/// DomainMap throws (IoError for a missing optimized map file).
+SphereParamOptions remesh_param_options(const RemeshOptions& options, SphereParamOptions base = {});
 
 struct RemeshResult {
   DomainGrid grid;                     ///< the unfolded sample grid (D → I)
