@@ -179,6 +179,8 @@ void run_remesh(const RemeshArgs& a) {
   j["dropped_faces"] = r.remesh.dropped_faces;
   j["stretch_efficiency_sm"] =
       r.stretch_efficiency_sm > 0 ? r.stretch_efficiency_sm : stretch_sm_param;
+  j["flipped_triangles"] = r.flipped_triangles;
+  j["spherical_area_over_4pi"] = r.spherical_area / kFourPi;
   j["stretch_efficiency_ds"] = r.stretch_efficiency_ds;
   j["stretch_efficiency_dm"] = r.stretch_dm.efficiency;
   if (o.metrics) {

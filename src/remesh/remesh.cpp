@@ -54,8 +54,16 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
     const DomainTessellation tess = tessellate_domain(options.domain, options.n);
     r.stretch_efficiency_ds = stretch_efficiency_d2s(tess, map_tessellation(tess, map));
   }
-  if (options.stretch_sm)
-    r.stretch_efficiency_sm = measure_stretch(mesh, sphere_points).stretch_efficiency;
+  if (options.stretch_sm) {
+    // Hole faces get weight 0: the efficiency is the real surface's (shrunken hole faces would
+    // dominate it even at the parametrization's 1e-6), the embedding check covers every face.
+    StretchOptions so;
+    so.hole_face_weight = 0.0;
+    const StretchResult st = measure_stretch(mesh, sphere_points, so);
+    r.stretch_efficiency_sm = st.stretch_efficiency;
+    r.flipped_triangles = st.flipped_triangles;
+    r.spherical_area = st.spherical_area;
+  }
   if (options.metrics) {
     if (mesh.hole_faces.empty()) {
       r.accuracy = compare_meshes(mesh, r.remesh.mesh, options.compare, progress);

@@ -75,7 +75,12 @@ struct RemeshResult {
   GridRemesh remesh;                   ///< the watertight remesh
   StretchDmResult stretch_dm;          ///< L² stretch of D → M (Table 3)
   double stretch_efficiency_ds = 0.0;  ///< D → S on the n-tessellation
-  double stretch_efficiency_sm = 0.0;  ///< S → M of the input parametrization (0 if not asked)
+  /// S → M of the input parametrization over its non-hole faces (0 if not asked).
+  double stretch_efficiency_sm = 0.0;
+  /// Embedding check of the parametrization (if stretch_sm): faces with det[a, b, c] ≤ 0 (0 for an
+  /// embedding) and the sum of signed spherical areas (4π for an embedding).
+  Index flipped_triangles = 0;
+  double spherical_area = 0.0;
   CompareResult accuracy;         ///< input (non-hole faces) vs remesh; zeros if metrics == false
   double seconds_domain = 0.0;    ///< grid + D → S
   double seconds_locator = 0.0;   ///< spatial structure
