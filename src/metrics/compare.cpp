@@ -94,7 +94,7 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
   auto run_block = [&](std::size_t b) {
     double sq = 0.0, sum = 0.0, mx = 0.0;
     Index hint = -1;
-    std::vector<std::pair<double, Index>> near;  // (distance to the face centre, slot)
+    std::vector<std::pair<double, Index>> near;  // (box distance to the face centre, slot)
     for (Index f = block_begin[b]; f < block_begin[b + 1]; ++f) {
       const std::int64_t count = first[f + 1] - first[f];
       if (count <= 0) continue;
@@ -120,8 +120,9 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
       // Candidates shared by the face's samples. Let T_c be the triangle closest to the centre c.
       // The distance to T_c (a convex set) is a convex function, so over the face it is at most
       // U = max over the three corners; hence d(s, Y) ≤ U for every sample s, and the triangle T
-      // closest to s has d(c, T) ≤ d(s, T) + |s − c| ≤ U + R (R: the face's radius around c).
-      // Scanning those in order of d(c, T) stops at the first T with d(c, T) − |s − c| ≥ the best
+      // closest to s has b(c, T) ≤ d(c, T) ≤ d(s, T) + |s − c| ≤ U + R (R: the face's radius
+      // around c; b: distance to T's bounding box, also 1-Lipschitz). Scanning those in order of
+      // b(c, T) stops at the first T with b(c, T) − |s − c| ≥ the best
       // distance so far. Faces that are large against Y's triangles (too many candidates) query
       // the hierarchy per sample instead.
       near.clear();
@@ -136,7 +137,7 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
                                     tree->squared_distance_to(cc.slot, a + e1),
                                     tree->squared_distance_to(cc.slot, a + e2)});
         const double reach = (std::sqrt(u2) + radius) * (1.0 + 1e-9);
-        shared = tree->triangles_within(c, reach, kSharedPerSample * count + kSharedBase, near);
+        shared = tree->candidates_within(c, reach, kSharedPerSample * count + kSharedBase, near);
         shared = shared && !near.empty();
         if (shared) std::sort(near.begin(), near.end());
       }
@@ -152,7 +153,7 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
         const double rs = (s - c).norm();
         double best2 = std::numeric_limits<double>::infinity(), best = best2;
         for (const auto& [dc, slot] : near) {
-          // Lower bound d(s, T) ≥ d(c, T) − |s − c|, shrunk by a rounding margin.
+          // Lower bound d(s, T) ≥ b(s, T) ≥ b(c, T) − |s − c|, shrunk by a rounding margin.
           if ((dc - rs) * (1.0 - 1e-12) > best) break;
           const double d2 = tree->squared_distance_to(slot, s, best2);
           if (d2 < best2) {

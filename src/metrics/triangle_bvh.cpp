@@ -178,8 +178,8 @@ void TriangleBvh::build(std::vector<std::int32_t>& order, const std::vector<Vec3
   nodes_[self].count = 0;
 }
 
-bool TriangleBvh::triangles_within(const Vec3& c, double radius, std::size_t limit,
-                                   std::vector<std::pair<double, Index>>& out) const {
+bool TriangleBvh::candidates_within(const Vec3& c, double radius, std::size_t limit,
+                                    std::vector<std::pair<double, Index>>& out) const {
   const double px = c.x(), py = c.y(), pz = c.z(), r2 = radius * radius;
   std::size_t found = 0;
   std::int32_t stack[64];
@@ -197,7 +197,8 @@ bool TriangleBvh::triangles_within(const Vec3& c, double radius, std::size_t lim
       continue;
     }
     for (std::int32_t s = n.first; s < n.first + n.count; ++s) {
-      const double d2 = closest_on_triangle(px, py, pz, &tri_[9 * static_cast<std::size_t>(s)]).d2;
+      // Box distances only: the caller's scan does the exact tests it needs, far fewer.
+      const double d2 = box_squared_distance(&box_[6 * static_cast<std::size_t>(s)], px, py, pz);
       if (d2 > r2) continue;
       if (++found > limit) return false;
       out.emplace_back(std::sqrt(d2), s);

@@ -77,7 +77,7 @@ TEST(TriangleBvh, PointsOnTheSurfaceHaveZeroDistance) {
   }
 }
 
-TEST(TriangleBvh, TrianglesWithinMatchesBruteForce) {
+TEST(TriangleBvh, CandidatesWithinHoldEveryTriangleWithinTheRadius) {
   const Mesh m = bumpy_sphere();
   const TriangleBvh tree(m.positions, m.faces);
   std::mt19937_64 rng(5);
@@ -86,21 +86,31 @@ TEST(TriangleBvh, TrianglesWithinMatchesBruteForce) {
     const Vec3 p(u(rng), u(rng), u(rng));
     const double radius = 0.05 + 0.3 * (k % 4);
     std::vector<std::pair<double, Index>> near;
-    ASSERT_TRUE(tree.triangles_within(p, radius, m.faces.size(), near));
-    std::size_t expected = 0;
+    ASSERT_TRUE(tree.candidates_within(p, radius, m.faces.size(), near));
+    std::vector<Index> slots;
+    for (const auto& [b, slot] : near) {
+      EXPECT_LE(b, radius);
+      // The box distance is a lower bound of the exact distance.
+      EXPECT_LE(b * b, tree.squared_distance_to(slot, p) + 1e-15);
+      slots.push_back(slot);
+    }
+    std::sort(slots.begin(), slots.end());
+    EXPECT_EQ(std::adjacent_find(slots.begin(), slots.end()), slots.end());  // each once
+    std::size_t within = 0;
     for (const Face& f : m.faces)
       if (reference_d2(p, m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]) <=
           radius * radius)
-        ++expected;
-    // Triangles exactly at the radius may go either way by rounding; none are in this set-up.
-    EXPECT_EQ(near.size(), expected);
-    for (const auto& [d, slot] : near) {
-      EXPECT_LE(d, radius);
-      EXPECT_NEAR(d * d, tree.squared_distance_to(slot, p), 1e-12);
-    }
-    if (expected > 2) {
+        ++within;
+    EXPECT_GE(near.size(), within);
+    // Every triangle within the radius is a candidate: exact distances of the candidates
+    // reproduce the brute-force count.
+    std::size_t exact = 0;
+    for (const auto& [b, slot] : near)
+      if (tree.squared_distance_to(slot, p) <= radius * radius) ++exact;
+    EXPECT_EQ(exact, within);
+    if (near.size() > 2) {
       std::vector<std::pair<double, Index>> partial;
-      EXPECT_FALSE(tree.triangles_within(p, radius, 2, partial));
+      EXPECT_FALSE(tree.candidates_within(p, radius, 2, partial));
     }
   }
 }

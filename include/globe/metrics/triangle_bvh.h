@@ -37,11 +37,13 @@ class TriangleBvh {
   /// the search. Deterministic: the same q and hint give bit-identical answers.
   ClosestPoint closest_point(const Vec3& q, Index hint = -1) const;
 
-  /// Appends to `out` the (distance to c, slot) of every triangle whose distance to c is at most
-  /// `radius`, in no particular order. Stops and returns false as soon as more than `limit`
-  /// triangles qualify (`out` then holds a partial list); returns true otherwise.
-  bool triangles_within(const Vec3& c, double radius, std::size_t limit,
-                        std::vector<std::pair<double, Index>>& out) const;
+  /// Appends to `out` the (box distance to c, slot) of every triangle whose bounding box is within
+  /// `radius` of c, in no particular order: a superset of the triangles within `radius`, each with
+  /// a lower bound of its distance to c (and of any point's distance minus its offset from c).
+  /// Stops and returns false as soon as more than `limit` triangles qualify (`out` then holds a
+  /// partial list); returns true otherwise.
+  bool candidates_within(const Vec3& c, double radius, std::size_t limit,
+                         std::vector<std::pair<double, Index>>& out) const;
 
   /// Squared distance from q to the triangle in `slot` (a slot of ClosestPoint or
   /// triangles_within; 0 ≤ slot < n_triangles(), unchecked). Exact when below `bound`; otherwise
