@@ -2,9 +2,11 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <optional>
 #include <string>
@@ -39,24 +41,24 @@ void check_faces(const Mesh& m, const char* role) {
                             std::to_string(nv) + ")");
 }
 
-}  // namespace
+// The target's hierarchy, with the error message compare gives when it has no usable face.
+TriangleBvh target_tree(const Mesh& y) {
+  try {
+    return TriangleBvh(y.positions, y.faces);
+  } catch (const Error&) {  // indices were checked: the only failure left is "no positive area"
+    throw_invalid_input("compare: mesh '" + y.name + "' has no face of positive area");
+  }
+}
 
-SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOptions& options,
-                                 const Progress& progress) {
+void check_options(const CompareOptions& options) {
   if (options.samples < 1)
     throw_invalid_input("compare: samples must be at least 1 (got " +
                         std::to_string(options.samples) + ")");
-  check_faces(x, "mesh");
-  check_faces(y, "mesh");
+}
 
-  // Target surface Y: exactly degenerate faces are skipped (their points lie on neighbouring
-  // faces' edges).
-  std::optional<TriangleBvh> tree;
-  try {
-    tree.emplace(y.positions, y.faces);
-  } catch (const Error&) {
-    throw_invalid_input("compare: mesh '" + y.name + "' has no face of positive area");
-  }
+SurfaceDistance distance_to_tree(const Mesh& x, const TriangleBvh& tree_y,
+                                 const CompareOptions& options, const Progress& progress) {
+  const TriangleBvh* tree = &tree_y;
 
   // Per-face sample counts by cumulative rounding of the area share: exact total, stratified.
   const Index nf = x.n_faces();
@@ -195,6 +197,16 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
   return out;
 }
 
+}  // namespace
+
+SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOptions& options,
+                                 const Progress& progress) {
+  check_options(options);
+  check_faces(x, "mesh");
+  check_faces(y, "mesh");
+  return distance_to_tree(x, target_tree(y), options, progress);
+}
+
 CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions& options,
                              const Progress& progress) {
   Stopwatch watch;
@@ -204,8 +216,31 @@ CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions&
       return progress("compare", offset + 0.5 * fraction);
     };
   };
-  const SurfaceDistance ab = surface_distance(a, b, options, half(0.0));
-  const SurfaceDistance ba = surface_distance(b, a, options, half(0.5));
+  check_options(options);
+  check_faces(a, "mesh");
+  check_faces(b, "mesh");
+  // Both hierarchies at once (each build is sequential); the distances are parallel inside.
+  std::optional<TriangleBvh> tree_a, tree_b;
+  std::exception_ptr error_a, error_b;  // rethrown in a fixed order: same message every run
+  tbb::parallel_invoke(
+      [&] {
+        try {
+          tree_b.emplace(target_tree(b));
+        } catch (...) {
+          error_b = std::current_exception();
+        }
+      },
+      [&] {
+        try {
+          tree_a.emplace(target_tree(a));
+        } catch (...) {
+          error_a = std::current_exception();
+        }
+      });
+  if (error_b) std::rethrow_exception(error_b);
+  if (error_a) std::rethrow_exception(error_a);
+  const SurfaceDistance ab = distance_to_tree(a, *tree_b, options, half(0.0));
+  const SurfaceDistance ba = distance_to_tree(b, *tree_a, options, half(0.5));
   CompareResult r;
   r.rms_a_to_b = ab.rms;
   r.rms_b_to_a = ba.rms;

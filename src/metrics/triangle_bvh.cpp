@@ -114,24 +114,10 @@ TriangleBvh::TriangleBvh(std::span<const Vec3> positions, std::span<const Face> 
     throw_invalid_input("closest-point hierarchy: too many faces (" + std::to_string(order.size()) +
                         ")");
   nodes_.reserve(2 * order.size() / kLeafSize + 2);
-  build(order, centroid, positions, faces, 0, static_cast<std::int32_t>(order.size()));
   tri_.resize(order.size() * 9);
   box_.resize(order.size() * 6);
   face_.resize(order.size());
-  for (std::size_t s = 0; s < order.size(); ++s) {
-    const Face& t = faces[order[s]];
-    const Vec3& a = positions[t[0]];
-    const Vec3 ab = positions[t[1]] - a, ac = positions[t[2]] - a;
-    double* d = &tri_[9 * s];
-    for (int k = 0; k < 3; ++k) {
-      d[k] = a[k];
-      d[3 + k] = ab[k];
-      d[6 + k] = ac[k];
-      box_[6 * s + k] = std::min({a[k], a[k] + ab[k], a[k] + ac[k]});
-      box_[6 * s + 3 + k] = std::max({a[k], a[k] + ab[k], a[k] + ac[k]});
-    }
-    face_[s] = order[s];
-  }
+  build(order, centroid, positions, faces, 0, static_cast<std::int32_t>(order.size()));
 }
 
 void TriangleBvh::build(std::vector<std::int32_t>& order, const std::vector<Vec3>& centroid,
@@ -139,22 +125,35 @@ void TriangleBvh::build(std::vector<std::int32_t>& order, const std::vector<Vec3
                         std::int32_t begin, std::int32_t end) {
   const auto self = static_cast<std::int32_t>(nodes_.size());
   nodes_.push_back({});
-  {
-    Node& node = nodes_.back();
+  if (end - begin <= kLeafSize) {
+    // The leaf's slots are final (later splits only permute other ranges): store the triangles
+    // and their boxes now, and bound the leaf by those boxes (so pruning and the per-triangle box
+    // tests see the same rounded geometry).
+    Node& node = nodes_[self];
     for (int k = 0; k < 3; ++k) {
       node.lo[k] = std::numeric_limits<double>::infinity();
       node.hi[k] = -std::numeric_limits<double>::infinity();
     }
-    for (std::int32_t i = begin; i < end; ++i)
-      for (Index v : faces[order[i]])
-        for (int k = 0; k < 3; ++k) {
-          node.lo[k] = std::min(node.lo[k], positions[v][k]);
-          node.hi[k] = std::max(node.hi[k], positions[v][k]);
-        }
-  }
-  if (end - begin <= kLeafSize) {
-    nodes_[self].first = begin;
-    nodes_[self].count = end - begin;
+    for (std::int32_t i = begin; i < end; ++i) {
+      const auto slot = static_cast<std::size_t>(i);
+      const Face& t = faces[order[i]];
+      const Vec3& a = positions[t[0]];
+      const Vec3 ab = positions[t[1]] - a, ac = positions[t[2]] - a;
+      double* d = &tri_[9 * slot];
+      double* box = &box_[6 * slot];
+      for (int k = 0; k < 3; ++k) {
+        d[k] = a[k];
+        d[3 + k] = ab[k];
+        d[6 + k] = ac[k];
+        box[k] = std::min({a[k], a[k] + ab[k], a[k] + ac[k]});
+        box[3 + k] = std::max({a[k], a[k] + ab[k], a[k] + ac[k]});
+        node.lo[k] = std::min(node.lo[k], box[k]);
+        node.hi[k] = std::max(node.hi[k], box[3 + k]);
+      }
+      face_[slot] = order[i];
+    }
+    node.first = begin;
+    node.count = end - begin;
     return;
   }
   Vec3 lo = centroid[order[begin]], hi = lo;
@@ -174,8 +173,14 @@ void TriangleBvh::build(std::vector<std::int32_t>& order, const std::vector<Vec3
   build(order, centroid, positions, faces, begin, mid);
   const auto second = static_cast<std::int32_t>(nodes_.size());
   build(order, centroid, positions, faces, mid, end);
-  nodes_[self].first = second;
-  nodes_[self].count = 0;
+  Node& node = nodes_[self];
+  const Node &l = nodes_[self + 1], &r = nodes_[second];
+  for (int k = 0; k < 3; ++k) {
+    node.lo[k] = std::min(l.lo[k], r.lo[k]);
+    node.hi[k] = std::max(l.hi[k], r.hi[k]);
+  }
+  node.first = second;
+  node.count = 0;
 }
 
 bool TriangleBvh::candidates_within(const Vec3& c, double radius, std::size_t limit,
