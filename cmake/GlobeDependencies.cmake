@@ -34,6 +34,15 @@ globe_require_header(TINYEXR_INCLUDE_DIR tinyexr.h libtinyexr-dev)
 find_library(TINYEXR_LIBRARY NAMES tinyexr)
 find_library(STB_LIBRARY NAMES stb)
 
+# CHOLMOD (SuiteSparse): the supernodal Cholesky of the sphere optimizer's all-vertex Newton
+# step; Eigen's simplicial LDLT was 44 % of a bunny parametrization. No CMake config on Debian 12.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(CHOLMOD_LIBRARY NAMES cholmod)
+find_library(SUITESPARSECONFIG_LIBRARY NAMES suitesparseconfig)
+if(NOT CHOLMOD_INCLUDE_DIR OR NOT CHOLMOD_LIBRARY OR NOT SUITESPARSECONFIG_LIBRARY)
+  message(FATAL_ERROR "globe needs CHOLMOD: install it with `sudo apt-get install libsuitesparse-dev` (or run scripts/setup)")
+endif()
+
 add_library(globe_thirdparty_public INTERFACE)
 target_link_libraries(globe_thirdparty_public INTERFACE nlohmann_json::nlohmann_json Threads::Threads TBB::tbb)
 
@@ -41,7 +50,9 @@ add_library(globe_thirdparty_private INTERFACE)
 target_include_directories(globe_thirdparty_private SYSTEM INTERFACE ${OPENMESH_INCLUDE_DIR}
   ${STB_INCLUDE_DIR} ${TINYEXR_INCLUDE_DIR})
 target_compile_definitions(globe_thirdparty_private INTERFACE _USE_MATH_DEFINES)
-target_link_libraries(globe_thirdparty_private INTERFACE ${OPENMESH_CORE_LIBRARY} CGAL::CGAL)
+target_include_directories(globe_thirdparty_private SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(globe_thirdparty_private INTERFACE ${OPENMESH_CORE_LIBRARY} CGAL::CGAL
+  ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 if(OPENMESH_TOOLS_LIBRARY)
   target_link_libraries(globe_thirdparty_private INTERFACE ${OPENMESH_TOOLS_LIBRARY})
 endif()

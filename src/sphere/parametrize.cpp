@@ -15,32 +15,40 @@ namespace globe {
 namespace {
 
 struct Schedule {
-  int local_rounds;         // passes over the new vertex's ring after each insertion
-  double growth;            // global relaxation each time #V grew by this factor
-  int level_newton;         // all-vertex Newton steps per intermediate global relaxation
-  int final_newton;         // ... in the final one
-  double global_threshold;  // one-vertex priority-queue pass threshold (>= 1: no such pass)
-  double final_threshold;   // ... of the final one
-  int newton_iterations;    // Newton iterations per vertex visit
-  double piece_chord;       // integration accuracy during optimization
+  int local_rounds;        // passes over the new vertex's ring after each insertion
+  double growth;           // global relaxation each time #V grew by this factor
+  int level_newton;        // all-vertex Newton steps per intermediate global relaxation (max)
+  double level_tolerance;  // ... stopped below this relative energy decrease
+  int final_newton;        // ... in the final one
+  double final_tolerance;
+  double final_threshold;  // one-vertex priority-queue pass at the end (>= 1: none)
+  double piece_chord;      // integration accuracy during optimization
 };
 
+// Every level: heal the worst spots, then projected Newton until the relative energy decrease
+// falls below the tolerance (or the step cap). Measured on bunny/cow/horse/dinosaur
+// (bench/RESULTS.md): converged intermediate levels matter more than many final steps.
 Schedule schedule_for(int effort) {
   switch (effort) {
     case 0:
-      return {1, 4.0, 3, 6, 1.0, 1.0, 1, 0.3};
+      return {1, 4.0, 20, 1e-3, 5, 1e-3, 1.0, 0.3};
     case 1:
-      return {1, 2.0, 5, 20, 1.0, 1.0, 1, 0.25};
+      return {1, 4.0, 30, 1e-3, 10, 3e-4, 1.0, 0.3};
     case 2:
-      return {2, 2.0, 8, 40, 1.0, 1.0, 1, 0.2};
+      return {1, 4.0, 30, 1e-3, 30, 1e-4, 1.0, 0.3};
     case 3:
-      return {2, 2.0, 12, 80, 1.0, 1.0, 1, 0.2};
+      return {1, 2.0, 30, 3e-4, 60, 3e-5, 1.0, 0.2};
     case 4:
-      return {2, 1.5, 15, 150, 1.0, 1.0, 1, 0.15};
+      return {2, 2.0, 40, 1e-4, 100, 1e-5, 1.0, 0.15};
     default:
-      return {3, 1.5, 20, 300, 1.0, 1e-5, 1, 0.1};
+      return {2, 2.0, 60, 1e-5, 200, 1e-6, 1e-5, 0.1};
   }
 }
+
+// Faces whose energy density exceeds this multiple of the mean are healed by one-vertex moves
+// before each level's Newton steps: a few spots that insertion left nearly degenerate would
+// otherwise force every global step to backtrack (bunny: t = 1/8 instead of 1).
+constexpr double kHealDensityFactor = 3.0;
 
 Vec3 tangent_toward(const Vec3& s, const Vec3& q) {
   const Vec3 t = q - q.dot(s) * s;
@@ -107,10 +115,8 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
                         std::to_string(mesh.n_vertices()) + " vertices)");
   Schedule sch = schedule_for(options.effort);
   if (options.global_growth > 1.0) sch.growth = options.global_growth;
-  if (options.global_threshold > 0.0) sch.global_threshold = options.global_threshold;
   if (options.final_threshold > 0.0) sch.final_threshold = options.final_threshold;
   if (options.local_rounds >= 0) sch.local_rounds = options.local_rounds;
-  if (options.newton_iterations > 0) sch.newton_iterations = options.newton_iterations;
   if (options.level_newton_iterations >= 0) sch.level_newton = options.level_newton_iterations;
   if (options.final_newton_iterations >= 0) sch.final_newton = options.final_newton_iterations;
   StretchOptions stretch = options.stretch;
@@ -157,17 +163,60 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   prob.face_weight = weight.data();
 
   SphereParamResult r;
+  const int visit_iterations = options.newton_iterations > 0 ? options.newton_iterations : 1;
+  const Mat3* metric_data = nullptr;
   auto optimize_one = [&](Index v) {
-    relaxer.gather(v, ref.vertex_faces(v), ref.faces(), pos.data(), sph.data(), weight.data());
-    const auto o = relaxer.optimize(sph[v], sch.newton_iterations);
+    relaxer.gather(v, ref.vertex_faces(v), ref.faces(), pos.data(), sph.data(), weight.data(),
+                   metric_data);
+    const auto o = relaxer.optimize(sph[v], visit_iterations);
     ++r.vertex_visits;
     if (o.moved) sph[v] = o.point;
   };
   const int threads = options.threads > 0
                           ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  auto global = [&](double threshold, int newton_steps) {
+  std::vector<Index> heal_seeds;
+  // The metric of each face is evaluated at its spherical centroid: refreshed for all faces at
+  // every global relaxation, appended for the two new faces of each vsplit.
+  std::vector<Mat3> face_metric;
+  auto update_metric = [&](Index first_face) {
+    if (!options.sphere_metric) return;
+    face_metric.resize(ref.n_faces());
+    for (Index f = first_face; f < ref.n_faces(); ++f) {
+      const Face& t = ref.faces()[f];
+      face_metric[f] = options.sphere_metric((sph[t[0]] + sph[t[1]] + sph[t[2]]).normalized());
+    }
+    metric_data = face_metric.data();
+    prob.face_metric = metric_data;
+  };
+  auto heal = [&] {
+    const Index nf = ref.n_faces();
+    double etot = 0.0, atot = 0.0;
+    std::vector<double> density(nf);
+    for (Index f = 0; f < nf; ++f) {
+      const Face& t = ref.faces()[f];
+      const FaceStretch fs =
+          face_stretch(pos[t[0]], pos[t[1]], pos[t[2]], sph[t[0]], sph[t[1]], sph[t[2]], stretch,
+                       metric_data ? &metric_data[f] : nullptr);
+      density[f] = weight[f] * fs.energy / std::max(fs.mesh_area, 1e-300);
+      etot += weight[f] * fs.energy;
+      atot += weight[f] * fs.mesh_area;
+    }
+    heal_seeds.clear();
+    for (Index f = 0; f < nf; ++f)
+      if (density[f] > kHealDensityFactor * etot / atot)
+        for (Index c : ref.faces()[f]) heal_seeds.push_back(c);
+    std::sort(heal_seeds.begin(), heal_seeds.end());
+    heal_seeds.erase(std::unique(heal_seeds.begin(), heal_seeds.end()), heal_seeds.end());
+    if (heal_seeds.empty()) return;
+    const auto st = detail::relax_vertices(prob, relaxer, heal_seeds, 1e-3,
+                                           static_cast<std::int64_t>(20) * heal_seeds.size());
+    r.vertex_visits += st.visits;
+  };
+  auto global = [&](double threshold, int newton_steps, double tolerance) {
     prob.n_vertices = ref.n_vertices();
+    update_metric(0);
+    heal();
     if (newton_steps > 0) {
       detail::GlobalNewtonProblem gp;
       gp.faces = &ref.faces();
@@ -176,21 +225,26 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
       gp.positions = pos.data();
       gp.sphere = sph.data();
       gp.face_weight = weight.data();
-      const auto gs = detail::global_newton(gp, stretch, newton_steps, 1e-7, threads);
+      gp.face_metric = metric_data;
+      detail::GlobalNewtonOptions go;
+      go.max_iterations = newton_steps;
+      go.relative_tolerance = tolerance;
+      go.threads = threads;
+      const auto gs = detail::global_newton(gp, stretch, go);
       r.global_newton_iterations += gs.iterations;
+      r.seconds_newton_hessians += gs.seconds_hessian;
+      r.seconds_newton_solves += gs.seconds_solve;
     }
-    if (threshold >= 1.0) {  // Newton only
-      ++r.global_relaxations;
-      return;
+    if (threshold < 1.0) {
+      const auto st = detail::relax_vertices(prob, relaxer, {}, threshold,
+                                             static_cast<std::int64_t>(40) * prob.n_vertices + 100);
+      r.vertex_visits += st.visits;
+      r.converged = r.converged && st.converged;
     }
-    const auto st = detail::relax_vertices(prob, relaxer, {}, threshold,
-                                           static_cast<std::int64_t>(40) * prob.n_vertices + 100);
-    r.vertex_visits += st.visits;
-    r.converged = r.converged && st.converged;
     ++r.global_relaxations;
   };
 
-  global(sch.global_threshold, sch.level_newton);
+  global(1.0, sch.level_newton, sch.level_tolerance);
   double next_global = 4.0 * sch.growth;
   std::vector<Index> nbrs;
   const std::size_t n_splits = pm.vsplits.size();
@@ -209,6 +263,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
       throw_numerical_error(name + ": no point found in the kernel of vertex split " +
                             std::to_string(i) + " (please report this mesh)");
     sph[vt] = p;
+    update_metric(static_cast<Index>(face_metric.size()));
     // Optimize the new vertex and its ring.
     nbrs.clear();
     for (Index f : ref.vertex_faces(vt))
@@ -222,12 +277,12 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
       optimize_one(vt);
     }
     if (ref.n_vertices() >= next_global && ref.n_vertices() < n_total) {
-      global(sch.global_threshold, sch.level_newton);
+      global(1.0, sch.level_newton, sch.level_tolerance);
       next_global *= sch.growth;
     }
     if ((i & 255) == 0) report_progress(progress, "param", double(i) / double(n_splits));
   }
-  global(sch.final_threshold, sch.final_newton);
+  global(sch.final_threshold, sch.final_newton, sch.final_tolerance);
   report_progress(progress, "param", 1.0);
 
   r.sphere_points.assign(n_total, Vec3::Zero());

@@ -7,6 +7,7 @@
 
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
+#include "sphere/detail/stretch_plan.h"
 
 namespace globe {
 namespace {
@@ -48,7 +49,8 @@ inline double det3(const Vec3& a, const Vec3& b, const Vec3& c) {
 // and the mesh sub-triangle of its preimages. σ1, σ2 are the singular values of J_φ (sphere plane
 // to mesh); S = σ1² + σ2² by the cotangent formula, σ1σ2 = A_M / A_S.
 void evaluate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVertex& v2,
-                    const MeshTriangle& m, const StretchOptions& o, Accumulator& acc) {
+                    const MeshTriangle& m, const StretchOptions& o, const Mat3* metric,
+                    Accumulator& acc) {
   const Vec3 e01 = v1.q - v0.q;
   const Vec3 e02 = v2.q - v0.q;
   const Vec3 e12 = v2.q - v1.q;
@@ -63,11 +65,30 @@ void evaluate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVer
   const double l0 = squared_length(v2.bary - v1.bary, m);
   const double l1 = squared_length(v0.bary - v2.bary, m);
   const double l2 = squared_length(v1.bary - v0.bary, m);
-  const double dot0 = e01.dot(e02);
-  const double dot1 = -e12.dot(e01);
-  const double dot2 = e02.dot(e12);
-  const double s = (dot0 * l0 + dot1 * l1 + dot2 * l2) / four_as2;
-  const double d = am / as;
+  double s, d;
+  if (!metric) {
+    const double dot0 = e01.dot(e02);
+    const double dot1 = -e12.dot(e01);
+    const double dot2 = e02.dot(e12);
+    s = (dot0 * l0 + dot1 * l1 + dot2 * l2) / four_as2;
+    d = am / as;
+  } else {
+    // J maps the piece's edges e01, e02 to the mesh edges; with Gs = QᵀQ (Q = [e01 e02]),
+    // B = QᵀTQ and Gm the mesh edges' Gram matrix, tr(J T Jᵀ) = tr(Gm Gs⁻¹ B Gs⁻¹) and the
+    // singular values' product of J T^½ is (A_M / A_S) · sqrt(det B / det Gs).
+    const double g11 = e01.squaredNorm(), g12 = e01.dot(e02), g22 = e02.squaredNorm();
+    const Vec3 te1 = *metric * e01, te2 = *metric * e02;
+    const double b11 = e01.dot(te1), b12 = e01.dot(te2), b22 = e02.dot(te2);
+    // K = adj(Gs) B adj(Gs) / det(Gs)², adj(Gs) = [[g22, -g12], [-g12, g11]].
+    const double a11 = g22 * b11 - g12 * b12, a12 = g22 * b12 - g12 * b22;
+    const double a21 = -g12 * b11 + g11 * b12, a22 = -g12 * b12 + g11 * b22;
+    const double k11 = a11 * g22 - a12 * g12, k12 = -a11 * g12 + a12 * g11;
+    const double k22 = -a21 * g12 + a22 * g11;
+    const double m11 = l2, m22 = l1, m12 = 0.5 * (l1 + l2 - l0);
+    s = (m11 * k11 + 2.0 * m12 * k12 + m22 * k22) / (four_as2 * four_as2);
+    const double det_b = std::max(b11 * b22 - b12 * b12, 0.0);
+    d = am / as * std::sqrt(det_b / four_as2);
+  }
   const double disc = std::sqrt(std::max(s * s - 4.0 * d * d, 0.0));
   const double smax2 = 0.5 * (s + disc);
   const double smin2 = 2.0 * d * d / (s + disc);
@@ -104,28 +125,42 @@ PieceVertex midpoint(const PieceVertex& a, const PieceVertex& b, const Vec3& n) 
   return m;
 }
 
+// forced_depth >= 0: subdivide uniformly to that depth (a fixed quadrature, see
+// detail::FaceStretchPlan); otherwise adaptively. *deepest records the deepest level used.
 void integrate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVertex& v2,
-                     const Vec3& n, const MeshTriangle& m, const StretchOptions& o, int level,
+                     const Vec3& n, const MeshTriangle& m, const StretchOptions& o,
+                     const Mat3* metric, int level, int forced_depth, int* deepest,
                      Accumulator& acc) {
-  const double c2 = std::max(
-      {(v1.q - v0.q).squaredNorm(), (v2.q - v1.q).squaredNorm(), (v0.q - v2.q).squaredNorm()});
-  if (level >= o.max_subdivision_levels || c2 <= o.max_piece_chord * o.max_piece_chord) {
-    evaluate_piece(v0, v1, v2, m, o, acc);
+  bool leaf;
+  if (forced_depth >= 0) {
+    leaf = level >= forced_depth;
+  } else {
+    const double c2 = std::max(
+        {(v1.q - v0.q).squaredNorm(), (v2.q - v1.q).squaredNorm(), (v0.q - v2.q).squaredNorm()});
+    leaf = level >= o.max_subdivision_levels || c2 <= o.max_piece_chord * o.max_piece_chord;
+  }
+  if (leaf) {
+    *deepest = std::max(*deepest, level);
+    evaluate_piece(v0, v1, v2, m, o, metric, acc);
     return;
   }
   const PieceVertex m01 = midpoint(v0, v1, n);
   const PieceVertex m12 = midpoint(v1, v2, n);
   const PieceVertex m20 = midpoint(v2, v0, n);
-  integrate_piece(v0, m01, m20, n, m, o, level + 1, acc);
-  integrate_piece(m01, v1, m12, n, m, o, level + 1, acc);
-  integrate_piece(m20, m12, v2, n, m, o, level + 1, acc);
-  integrate_piece(m01, m12, m20, n, m, o, level + 1, acc);
+  integrate_piece(v0, m01, m20, n, m, o, metric, level + 1, forced_depth, deepest, acc);
+  integrate_piece(m01, v1, m12, n, m, o, metric, level + 1, forced_depth, deepest, acc);
+  integrate_piece(m20, m12, v2, n, m, o, metric, level + 1, forced_depth, deepest, acc);
+  integrate_piece(m01, m12, m20, n, m, o, metric, level + 1, forced_depth, deepest, acc);
 }
 
 }  // namespace
 
-FaceStretch face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
-                         const Vec3& b, const Vec3& c, const StretchOptions& options) {
+namespace {
+
+FaceStretch face_stretch_impl(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
+                              const Vec3& b, const Vec3& c, const StretchOptions& options,
+                              const Mat3* metric, const detail::FaceStretchPlan* plan_in,
+                              detail::FaceStretchPlan* plan_out) {
   MeshTriangle m;
   m.l01 = (p1 - p0).squaredNorm();
   m.l12 = (p2 - p1).squaredNorm();
@@ -135,15 +170,19 @@ FaceStretch face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const V
   const Vec3 n = (b - a).cross(c - a);
   PieceVertex v[3] = {
       {a, Vec3(1, 0, 0), n.dot(a)}, {b, Vec3(0, 1, 0), n.dot(b)}, {c, Vec3(0, 0, 1), n.dot(c)}};
-  // Longest edge (i, j), opposite corner k.
-  const double d01 = (b - a).squaredNorm(), d12 = (c - b).squaredNorm(),
-               d20 = (a - c).squaredNorm();
-  int i = 0, j = 1, k = 2;
-  if (d12 >= d01 && d12 >= d20) {
-    i = 1, j = 2, k = 0;
-  } else if (d20 >= d01 && d20 >= d12) {
-    i = 2, j = 0, k = 1;
+  // Longest edge (i, j), opposite corner k (or the plan's edge).
+  int e = 0;
+  if (plan_in) {
+    e = plan_in->split_edge;
+  } else {
+    const double d01 = (b - a).squaredNorm(), d12 = (c - b).squaredNorm(),
+                 d20 = (a - c).squaredNorm();
+    if (d12 >= d01 && d12 >= d20)
+      e = 1;
+    else if (d20 >= d01 && d20 >= d12)
+      e = 2;
   }
+  const int i = e, j = (e + 1) % 3, k = (e + 2) % 3;
   Accumulator acc;
   const Vec3& A = v[i].q;
   const Vec3& B = v[j].q;
@@ -152,16 +191,28 @@ FaceStretch face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const V
   // Foot of the perpendicular from C onto the great circle AB: proportional to xA + yB.
   const double x = ac - ab * bc;
   const double y = bc - ab * ac;
-  if (x > 0.0 && y > 0.0) {
+  const bool split = plan_in ? plan_in->split : (x > 0.0 && y > 0.0);
+  int deep0 = 0, deep1 = 0;
+  const int force0 = plan_in ? plan_in->depth[0] : -1;
+  const int force1 = plan_in ? plan_in->depth[1] : -1;
+  if (split && x > 0.0 && y > 0.0) {
     PieceVertex f;
     const Vec3 fx = x * A + y * B;
     f.q = fx.normalized();
     f.bary = (x * v[i].bary + y * v[j].bary) / (x + y);
     f.w = n.dot(f.q);
-    integrate_piece(v[i], f, v[k], n, m, options, 0, acc);
-    integrate_piece(f, v[j], v[k], n, m, options, 0, acc);
+    integrate_piece(v[i], f, v[k], n, m, options, metric, 0, force0, &deep0, acc);
+    integrate_piece(f, v[j], v[k], n, m, options, metric, 0, force1, &deep1, acc);
+  } else if (split) {
+    acc.energy = acc.plain = acc.linf = kInf;  // the planned split no longer exists
   } else {
-    integrate_piece(v[0], v[1], v[2], n, m, options, 0, acc);
+    integrate_piece(v[0], v[1], v[2], n, m, options, metric, 0, force0, &deep0, acc);
+  }
+  if (plan_out) {
+    plan_out->split_edge = e;
+    plan_out->split = split;
+    plan_out->depth[0] = deep0;
+    plan_out->depth[1] = deep1;
   }
   FaceStretch r;
   r.energy = acc.energy;
@@ -172,6 +223,32 @@ FaceStretch face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const V
   if (!std::isfinite(r.energy)) r.energy = r.energy_plain = kInf;
   return r;
 }
+
+}  // namespace
+
+FaceStretch face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
+                         const Vec3& b, const Vec3& c, const StretchOptions& options,
+                         const Mat3* metric) {
+  return face_stretch_impl(p0, p1, p2, a, b, c, options, metric, nullptr, nullptr);
+}
+
+namespace detail {
+
+FaceStretch face_stretch_planned(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
+                                 const Vec3& b, const Vec3& c, const StretchOptions& options,
+                                 const Mat3* metric, const FaceStretchPlan& plan) {
+  return face_stretch_impl(p0, p1, p2, a, b, c, options, metric, &plan, nullptr);
+}
+
+FaceStretchPlan plan_face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
+                                  const Vec3& b, const Vec3& c, const StretchOptions& options,
+                                  const Mat3* metric) {
+  FaceStretchPlan plan;
+  face_stretch_impl(p0, p1, p2, a, b, c, options, metric, nullptr, &plan);
+  return plan;
+}
+
+}  // namespace detail
 
 double spherical_triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) {
   const double det = det3(a, b, c);

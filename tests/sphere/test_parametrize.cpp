@@ -98,7 +98,7 @@ TEST(Parametrize, CancelThrows) {
 }
 
 // The reference implementation's default effort reaches 0.433 on the cow; ours must too
-// (measured 0.4355).
+// (measured 0.4341).
 TEST(Parametrize, CowDefaultEffortBeatsReference) {
   GLOBE_REQUIRE_SHARED_MODELS();
   const Mesh m = read_mesh(test::shared_models_dir() / "cow.obj");
@@ -129,8 +129,8 @@ INSTANTIATE_TEST_SUITE_P(Small, ShippedModel,
                          ::testing::Values(ModelCase{"knight.obj", 0.15},
                                            ModelCase{"cow.obj", 0.28}, ModelCase{"spot.obj", 0.5},
                                            ModelCase{"bunny-7k.obj", 0.65},
-                                           ModelCase{"dinosaur-4k.obj", 0.05},
-                                           ModelCase{"camel.obj", 0.01},
+                                           ModelCase{"dinosaur-4k.obj", 0.24},
+                                           ModelCase{"camel.obj", 0.24},
                                            ModelCase{"max-planck.obj", 0.3}),
                          [](const auto& info) {
                            std::string n = info.param.file;

@@ -22,14 +22,15 @@
 namespace globe {
 
 struct SphereParamOptions {
-  /// Time/quality trade-off 0..5 (docs/sphere.md). Each level: ring passes after an insertion,
-  /// global relaxation every ×growth of #V, all-vertex Newton steps per relaxation / final:
-  ///  0: 1 pass, ×4, 3 / 6 steps, integration pieces ≤ 0.3
-  ///  1: 1 pass, ×2, 5 / 20, ≤ 0.25
-  ///  2 (default): 2 passes, ×2, 8 / 40, ≤ 0.2
-  ///  3: 2 passes, ×2, 12 / 80, ≤ 0.2
-  ///  4: 2 passes, ×1.5, 15 / 150, ≤ 0.15
-  ///  5: 3 passes, ×1.5, 20 / 300 + a final one-vertex priority-queue pass, ≤ 0.1
+  /// Time/quality trade-off 0..5 (docs/sphere.md). Per level: ring passes after an insertion,
+  /// global relaxation every ×growth of #V, all-vertex Newton steps (at most, stopping when the
+  /// relative energy decrease falls below the tolerance) per relaxation / final one:
+  ///  0: 0 passes, ×4, 20 @ 1e-3 / 3 @ 1e-3, integration pieces ≤ 0.3
+  ///  1: 1 pass, ×4, 30 @ 1e-3 / 10 @ 3e-4, ≤ 0.3
+  ///  2 (default): 1 pass, ×4, 30 @ 1e-3 / 30 @ 1e-4, ≤ 0.3
+  ///  3: 1 pass, ×2, 30 @ 3e-4 / 60 @ 3e-5, ≤ 0.2
+  ///  4: 2 passes, ×2, 40 @ 1e-4 / 100 @ 1e-5, ≤ 0.15
+  ///  5: 2 passes, ×2, 60 @ 1e-5 / 200 @ 1e-6 + a final one-vertex priority-queue pass, ≤ 0.1
   int effort = 2;
   /// Worker threads (0 = all cores). Results do not depend on it.
   int threads = 0;
@@ -48,21 +49,20 @@ struct SphereParamOptions {
   /// density becomes ½ tr(J T Jᵀ) instead of ½‖J‖² (J the Jacobian of S → M). With T = K Kᵀ, K
   /// the Jacobian of a domain map D → S, this minimizes the stretch of D → M. Empty = identity
   /// (the paper's metric). The reported efficiency is always the plain S → M one.
-  std::function<Mat3(const Vec3&)> sphere_metric;
+  std::function<Mat3(const Vec3&)> sphere_metric = {};
 
   // Advanced overrides of the effort schedule (0 or -1 = take the value from `effort`).
   /// Global relaxation each time #V has grown by this factor (> 1).
   double global_growth = 0.0;
-  /// Priority-queue stop threshold (relative star-energy change) of intermediate relaxations.
-  double global_threshold = 0.0;
-  /// Stop threshold of the final relaxation.
+  /// Stop threshold (relative star-energy change) of a final one-vertex priority-queue pass
+  /// (≥ 1: no such pass).
   double final_threshold = 0.0;
   /// Passes over the ring of each inserted vertex.
   int local_rounds = -1;
   /// Newton iterations per vertex visit.
   int newton_iterations = 0;
-  /// Projected-Newton steps on all vertices at once per intermediate global relaxation (0 =
-  /// none: the paper's one-vertex-at-a-time relaxation only).
+  /// Projected-Newton steps (at most) on all vertices at once per intermediate global
+  /// relaxation (0 = none: the paper's one-vertex-at-a-time relaxation only).
   int level_newton_iterations = -1;
   /// ... in the final relaxation.
   int final_newton_iterations = -1;
@@ -76,13 +76,15 @@ struct SphereParamResult {
   double linf_stretch = 0.0;
   Index flipped_triangles = 0;  ///< always 0 for a successful run
   double min_spherical_area = 0.0;
-  double spherical_area = 0.0;       ///< 4π for an embedding
-  std::int64_t vertex_visits = 0;    ///< single-vertex optimizations performed
-  int global_relaxations = 0;        ///< full priority-queue passes
-  int global_newton_iterations = 0;  ///< accepted all-vertex Newton steps
-  bool converged = true;             ///< false if a visit cap stopped a pass early
-  double seconds_pm = 0.0;           ///< building the progressive mesh
-  double seconds_param = 0.0;        ///< coarse-to-fine optimization
+  double spherical_area = 0.0;           ///< 4π for an embedding
+  std::int64_t vertex_visits = 0;        ///< single-vertex optimizations performed
+  int global_relaxations = 0;            ///< full priority-queue passes
+  int global_newton_iterations = 0;      ///< accepted all-vertex Newton steps
+  double seconds_newton_hessians = 0.0;  ///< of seconds_param: face Hessians + assembly
+  double seconds_newton_solves = 0.0;    ///< of seconds_param: sparse Cholesky
+  bool converged = true;                 ///< false if a visit cap stopped a pass early
+  double seconds_pm = 0.0;               ///< building the progressive mesh
+  double seconds_param = 0.0;            ///< coarse-to-fine optimization
   double seconds_total = 0.0;
   int threads = 1;  ///< threads used
 };

@@ -60,8 +60,13 @@ struct FaceStretch {
 /// Stretch of the mesh triangle (p0, p1, p2) (positions already scaled so that A_M = 4π) mapped to
 /// the spherical triangle (a, b, c) (unit vectors). The orientation is not checked here; a
 /// degenerate spherical or mesh piece gives energy = +inf.
+///
+/// `metric` (optional, SphereToSurface only): a symmetric tensor T on the sphere's tangent plane
+/// (3×3, T s = 0) that replaces ‖J‖² by tr(J T Jᵀ) in the energy density, J the Jacobian of
+/// S → M; see SphereParamOptions::sphere_metric. Null = identity.
 FaceStretch face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
-                         const Vec3& b, const Vec3& c, const StretchOptions& options = {});
+                         const Vec3& b, const Vec3& c, const StretchOptions& options = {},
+                         const Mat3* metric = nullptr);
 
 /// Area of the spherical triangle (a, b, c) of unit vectors (signed: negative if clockwise seen
 /// from outside), by the formula of Van Oosterom & Strackee.

@@ -1,15 +1,26 @@
 #include "sphere/detail/global_newton.h"
-#include "sphere/detail/tangent_basis.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <Eigen/CholmodSupport>
 #include <Eigen/Eigenvalues>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "globe/core/timer.h"
+#include "sphere/detail/stretch_plan.h"
+#include "sphere/detail/tangent_basis.h"
+
+// OpenBLAS (under CHOLMOD's supernodal kernels) splits work by its own thread count, which
+// changes the rounding: pin it to one thread while we factorize so results depend only on our
+// inputs. Weak: with another BLAS these are null and nothing is pinned.
+extern "C" {
+void openblas_set_num_threads(int) __attribute__((weak));
+int openblas_get_num_threads() __attribute__((weak));
+}
 
 namespace globe::detail {
 namespace {
@@ -17,6 +28,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
+using SpMat = Eigen::SparseMatrix<double>;
 
 template <class F>
 void parallel_faces(Index n, int threads, const F& body) {
@@ -35,135 +47,307 @@ void parallel_faces(Index n, int threads, const F& body) {
   });
 }
 
+class ScopedSerialBlas {
+ public:
+  ScopedSerialBlas() {
+    if (openblas_get_num_threads && openblas_set_num_threads) {
+      previous_ = openblas_get_num_threads();
+      openblas_set_num_threads(1);
+    }
+  }
+  ~ScopedSerialBlas() {
+    if (previous_ > 0) openblas_set_num_threads(previous_);
+  }
+  ScopedSerialBlas(const ScopedSerialBlas&) = delete;
+  ScopedSerialBlas& operator=(const ScopedSerialBlas&) = delete;
+
+ private:
+  int previous_ = 0;
+};
+
+// The sparse pattern of the 2n×2n Hessian (both triangles) and, for every face, the value slot
+// of each of its 36 (corner a, corner b, i, j) entries, so assembly is a scatter-add.
+struct Pattern {
+  SpMat matrix;
+  std::vector<int> slot;  // nf × 36, -1 for fixed corners
+  std::vector<int> diagonal_slot;
+};
+
+Pattern build_pattern(const std::vector<Face>& faces, Index nf, const std::vector<int>& var,
+                      int n_unknowns) {
+  Pattern p;
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(static_cast<std::size_t>(nf) * 36 + n_unknowns);
+  for (Index f = 0; f < nf; ++f)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const int va = var[faces[f][a]], vb = var[faces[f][b]];
+        if (va < 0 || vb < 0) continue;
+        for (int i = 0; i < 2; ++i)
+          for (int j = 0; j < 2; ++j) trip.emplace_back(2 * va + i, 2 * vb + j, 1.0);
+      }
+  for (int i = 0; i < n_unknowns; ++i) trip.emplace_back(i, i, 1.0);
+  p.matrix.resize(n_unknowns, n_unknowns);
+  p.matrix.setFromTriplets(trip.begin(), trip.end());
+  p.matrix.makeCompressed();
+  auto find = [&](int row, int col) {
+    const int* outer = p.matrix.outerIndexPtr();
+    const int* inner = p.matrix.innerIndexPtr();
+    const int* lo = inner + outer[col];
+    const int* hi = inner + outer[col + 1];
+    const int* it = std::lower_bound(lo, hi, row);
+    return static_cast<int>(it - inner);
+  };
+  p.slot.assign(static_cast<std::size_t>(nf) * 36, -1);
+  for (Index f = 0; f < nf; ++f)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const int va = var[faces[f][a]], vb = var[faces[f][b]];
+        if (va < 0 || vb < 0) continue;
+        for (int i = 0; i < 2; ++i)
+          for (int j = 0; j < 2; ++j)
+            p.slot[static_cast<std::size_t>(f) * 36 + (2 * a + i) * 6 + 2 * b + j] =
+                find(2 * va + i, 2 * vb + j);
+      }
+  p.diagonal_slot.resize(n_unknowns);
+  for (int i = 0; i < n_unknowns; ++i) p.diagonal_slot[i] = find(i, i);
+  return p;
+}
+
+// Gradient and Hessian of one face's energy in the tangent coordinates x (q_i = normalize(s_i +
+// x_2i u_i + x_2i+1 w_i)) by central differences of the energy itself: 28 evaluations.
+bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
+                           double weight, const StretchOptions& stretch, const Mat3* metric,
+                           Vec6& g, Mat6& H) {
+  const double c2 = std::min(
+      {(s[1] - s[0]).squaredNorm(), (s[2] - s[1]).squaredNorm(), (s[0] - s[2]).squaredNorm()});
+  const double h = 1e-4 * std::sqrt(c2);
+  const FaceStretchPlan plan =
+      plan_face_stretch(p[0], p[1], p[2], s[0], s[1], s[2], stretch, metric);
+  auto eval = [&](const Vec6& x) {
+    Vec3 q[3];
+    for (int i = 0; i < 3; ++i) q[i] = (s[i] + x[2 * i] * u[i] + x[2 * i + 1] * w[i]).normalized();
+    return weight *
+           face_stretch_planned(p[0], p[1], p[2], q[0], q[1], q[2], stretch, metric, plan).energy;
+  };
+  const double f0 = eval(Vec6::Zero());
+  if (!std::isfinite(f0)) return false;
+  double fp[6], fm[6];
+  for (int k = 0; k < 6; ++k) {
+    Vec6 x = Vec6::Zero();
+    x[k] = h;
+    fp[k] = eval(x);
+    x[k] = -h;
+    fm[k] = eval(x);
+    if (!std::isfinite(fp[k]) || !std::isfinite(fm[k])) return false;
+    g[k] = (fp[k] - fm[k]) / (2 * h);
+    H(k, k) = (fp[k] - 2 * f0 + fm[k]) / (h * h);
+  }
+  for (int k = 0; k < 6; ++k)
+    for (int l = k + 1; l < 6; ++l) {
+      Vec6 x = Vec6::Zero();
+      x[k] = h;
+      x[l] = h;
+      const double fpp = eval(x);
+      if (!std::isfinite(fpp)) return false;
+      H(k, l) = H(l, k) = (fpp - fp[k] - fp[l] + f0) / (h * h);
+    }
+  return true;
+}
+
+// The same from 10 evaluations. Without a metric the energy is invariant under rotations of the
+// sphere, so it is a function e(c) of the three squared chords c_ij = |q_i - q_j|² alone (the
+// orientation is fixed positive). Differentiate e by central differences in c (evaluating it on
+// a canonical triangle with those chords) and chain through the closed-form first and second
+// derivatives of c_ij(x): ∂c_ij/∂x_ik = -2 t_ik·s_j, ∂²c_ij/∂x_ik∂x_il = 2 δ_kl s_i·s_j,
+// ∂²c_ij/∂x_ik∂x_jl = -2 t_ik·t_jl (t_i0 = u_i, t_i1 = w_i).
+bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
+                              double weight, const StretchOptions& stretch, Vec6& g, Mat6& H) {
+  static constexpr int kEdge[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+  double c[3];
+  for (int m = 0; m < 3; ++m) c[m] = (s[kEdge[m][0]] - s[kEdge[m][1]]).squaredNorm();
+  const double cmin = std::min({c[0], c[1], c[2]});
+  if (!(cmin > 0.0)) return false;
+  // Chord coordinates are ill-conditioned for caps and needles (the canonical triangle's height
+  // comes from a difference of nearly equal numbers): those take the 28-evaluation path.
+  const double cross2 = (s[1] - s[0]).cross(s[2] - s[0]).squaredNorm();
+  for (int m = 0; m < 3; ++m)  // sin² of the angle opposite edge m
+    if (cross2 < 0.1 * c[(m + 1) % 3] * c[(m + 2) % 3]) return false;
+  const FaceStretchPlan plan = plan_face_stretch(p[0], p[1], p[2], s[0], s[1], s[2], stretch);
+  // Canonical positive triangle with squared chords (c01, c12, c20): q0 = e_x, q1 in the xy
+  // plane, q2 above it; written so that no 1 - (1 - ε) cancellation occurs.
+  auto energy = [&](double c01, double c12, double c20) {
+    const double y1 = std::sqrt(std::max(c01 * (1.0 - 0.25 * c01), 0.0));
+    if (!(y1 > 0.0)) return kInf;
+    const double y2 = (0.5 * (c01 + c20 - c12) - 0.25 * c01 * c20) / y1;
+    const double z2sq = c20 * (1.0 - 0.25 * c20) - y2 * y2;
+    if (!(z2sq > 0.0)) return kInf;
+    const Vec3 q0(1.0, 0.0, 0.0), q1(1.0 - 0.5 * c01, y1, 0.0),
+        q2(1.0 - 0.5 * c20, y2, std::sqrt(z2sq));
+    return weight *
+           face_stretch_planned(p[0], p[1], p[2], q0, q1, q2, stretch, nullptr, plan).energy;
+  };
+  double d[3];
+  for (int m = 0; m < 3; ++m) d[m] = 2e-4 * std::sqrt(cmin * c[m]);
+  auto at = [&](double a, double b, double e) {
+    return energy(c[0] + a * d[0], c[1] + b * d[1], c[2] + e * d[2]);
+  };
+  const double e0 = at(0, 0, 0);
+  const double ep[3] = {at(1, 0, 0), at(0, 1, 0), at(0, 0, 1)};
+  const double em[3] = {at(-1, 0, 0), at(0, -1, 0), at(0, 0, -1)};
+  const double e01 = at(1, 1, 0), e12 = at(0, 1, 1), e02 = at(1, 0, 1);
+  for (double x : {e0, ep[0], ep[1], ep[2], em[0], em[1], em[2], e01, e12, e02})
+    if (!std::isfinite(x)) return false;
+  Eigen::Vector3d ge;
+  Eigen::Matrix3d He;
+  for (int m = 0; m < 3; ++m) {
+    ge[m] = (ep[m] - em[m]) / (2.0 * d[m]);
+    He(m, m) = (ep[m] - 2.0 * e0 + em[m]) / (d[m] * d[m]);
+  }
+  He(0, 1) = He(1, 0) = (e01 - ep[0] - ep[1] + e0) / (d[0] * d[1]);
+  He(1, 2) = He(2, 1) = (e12 - ep[1] - ep[2] + e0) / (d[1] * d[2]);
+  He(0, 2) = He(2, 0) = (e02 - ep[0] - ep[2] + e0) / (d[0] * d[2]);
+  const Vec3* t[3][2] = {{&u[0], &w[0]}, {&u[1], &w[1]}, {&u[2], &w[2]}};
+  Eigen::Matrix<double, 3, 6> J = Eigen::Matrix<double, 3, 6>::Zero();
+  for (int m = 0; m < 3; ++m) {
+    const int i = kEdge[m][0], j = kEdge[m][1];
+    for (int k = 0; k < 2; ++k) {
+      J(m, 2 * i + k) = -2.0 * t[i][k]->dot(s[j]);
+      J(m, 2 * j + k) = -2.0 * s[i].dot(*t[j][k]);
+    }
+  }
+  g = J.transpose() * ge;
+  H = J.transpose() * He * J;
+  for (int m = 0; m < 3; ++m) {
+    const int i = kEdge[m][0], j = kEdge[m][1];
+    const double sij = s[i].dot(s[j]);
+    for (int k = 0; k < 2; ++k) {
+      H(2 * i + k, 2 * i + k) += ge[m] * 2.0 * sij;
+      H(2 * j + k, 2 * j + k) += ge[m] * 2.0 * sij;
+      for (int l = 0; l < 2; ++l) {
+        const double x = ge[m] * -2.0 * t[i][k]->dot(*t[j][l]);
+        H(2 * i + k, 2 * j + l) += x;
+        H(2 * j + l, 2 * i + k) += x;
+      }
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOptions& stretch,
-                                int max_iterations, double relative_tolerance, int threads) {
+                                const GlobalNewtonOptions& options) {
   GlobalNewtonStats st;
   const std::vector<Face>& faces = *pr.faces;
   const Index nf = pr.n_faces, nv = pr.n_vertices;
+  const int threads = std::max(1, options.threads);
   std::vector<int> var(nv, -1);
   int n_free = 0;
   for (Index v = 0; v < nv; ++v)
     if (!(pr.fixed && pr.fixed[v])) var[v] = n_free++;
-  if (n_free == 0) return st;
+  if (n_free == 0 || options.max_iterations <= 0) return st;
+  const int n_unknowns = 2 * n_free;
 
+  auto metric = [&](Index f) { return pr.face_metric ? &pr.face_metric[f] : nullptr; };
   std::vector<double> fe(nf);
-  auto face_energy = [&](Index f, const Vec3* s) {
-    const Face& t = faces[f];
-    return pr.face_weight[f] * face_stretch(pr.positions[t[0]], pr.positions[t[1]],
-                                            pr.positions[t[2]], s[t[0]], s[t[1]], s[t[2]], stretch)
-                                   .energy;
-  };
   auto total = [&](const Vec3* s) {
-    parallel_faces(nf, threads, [&](Index f) { fe[f] = face_energy(f, s); });
+    parallel_faces(nf, threads, [&](Index f) {
+      const Face& t = faces[f];
+      fe[f] = pr.face_weight[f] * face_stretch(pr.positions[t[0]], pr.positions[t[1]],
+                                               pr.positions[t[2]], s[t[0]], s[t[1]], s[t[2]],
+                                               stretch, metric(f))
+                                      .energy;
+    });
     double e = 0.0;
-    for (double x : fe) e += x;
+    for (double x : fe) e += x;  // fixed order: independent of the thread count
     return std::isfinite(e) ? e : kInf;
   };
 
   std::vector<Vec3> U(nv), W(nv), cand(nv);
   std::vector<Vec6> grad(nf);
   std::vector<Mat6> hess(nf);
-  Eigen::VectorXd G(2 * n_free), D(2 * n_free);
-  std::vector<Eigen::Triplet<double>> trip;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  Eigen::VectorXd G(n_unknowns), D(n_unknowns);
+  Pattern pattern = build_pattern(faces, nf, var, n_unknowns);
+  SpMat& H = pattern.matrix;
+  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> cholesky;
   bool analyzed = false;
   double ecur = total(pr.sphere);
   st.energy_before = st.energy_after = ecur;
   if (!std::isfinite(ecur)) return st;
 
-  for (int it = 0; it < max_iterations; ++it) {
+  for (int it = 0; it < options.max_iterations; ++it) {
+    Stopwatch hessian_watch;
     for (Index v = 0; v < nv; ++v) tangent_basis(pr.sphere[v], U[v], W[v]);
     parallel_faces(nf, threads, [&](Index f) {
       const Face& t = faces[f];
       const Vec3 s[3] = {pr.sphere[t[0]], pr.sphere[t[1]], pr.sphere[t[2]]};
       const Vec3 u[3] = {U[t[0]], U[t[1]], U[t[2]]};
       const Vec3 w[3] = {W[t[0]], W[t[1]], W[t[2]]};
-      const double c2 = std::min(
-          {(s[1] - s[0]).squaredNorm(), (s[2] - s[1]).squaredNorm(), (s[0] - s[2]).squaredNorm()});
-      const double h = 1e-4 * std::sqrt(c2);
-      auto eval = [&](const Vec6& x) {
-        Vec3 q[3];
-        for (int i = 0; i < 3; ++i)
-          q[i] = (s[i] + x[2 * i] * u[i] + x[2 * i + 1] * w[i]).normalized();
-        return pr.face_weight[f] * face_stretch(pr.positions[t[0]], pr.positions[t[1]],
-                                                pr.positions[t[2]], q[0], q[1], q[2], stretch)
-                                       .energy;
-      };
-      const double f0 = eval(Vec6::Zero());
-      double fp[6], fm[6];
+      const Vec3 p[3] = {pr.positions[t[0]], pr.positions[t[1]], pr.positions[t[2]]};
       Vec6 g;
-      Mat6 H;
-      bool ok = std::isfinite(f0);
-      for (int k = 0; k < 6 && ok; ++k) {
-        Vec6 x = Vec6::Zero();
-        x[k] = h;
-        fp[k] = eval(x);
-        x[k] = -h;
-        fm[k] = eval(x);
-        ok = std::isfinite(fp[k]) && std::isfinite(fm[k]);
-        g[k] = (fp[k] - fm[k]) / (2 * h);
-        H(k, k) = (fp[k] - 2 * f0 + fm[k]) / (h * h);
-      }
-      for (int k = 0; k < 6 && ok; ++k)
-        for (int l = k + 1; l < 6; ++l) {
-          Vec6 x = Vec6::Zero();
-          x[k] = h;
-          x[l] = h;
-          const double fpp = eval(x);
-          ok = ok && std::isfinite(fpp);
-          H(k, l) = H(l, k) = (fpp - fp[k] - fp[l] + f0) / (h * h);
-        }
+      Mat6 Hf;
+      bool ok = false;
+      if (!pr.face_metric && options.reduced_hessian)
+        ok = face_derivatives_reduced(p, s, u, w, pr.face_weight[f], stretch, g, Hf);
+      if (!ok) ok = face_derivatives_full(p, s, u, w, pr.face_weight[f], stretch, metric(f), g, Hf);
       if (!ok) {
         grad[f].setZero();
         hess[f].setZero();
         return;
       }
-      Eigen::SelfAdjointEigenSolver<Mat6> es(H);
+      // Projected Newton: clamp the face Hessian's eigenvalues positive.
+      Eigen::SelfAdjointEigenSolver<Mat6> es(Hf);
       Vec6 lam = es.eigenvalues();
       const double lmax = std::max(lam.cwiseAbs().maxCoeff(), 1e-300);
       for (int k = 0; k < 6; ++k) lam[k] = std::max(lam[k], 1e-8 * lmax);
       hess[f] = es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
       grad[f] = g;
     });
+    // Assembly in face order (deterministic).
     G.setZero();
-    trip.clear();
-    Eigen::VectorXd diag = Eigen::VectorXd::Zero(2 * n_free);
+    double* values = H.valuePtr();
+    std::fill(values, values + H.nonZeros(), 0.0);
     for (Index f = 0; f < nf; ++f) {
       const Face& t = faces[f];
+      const int* slot = &pattern.slot[static_cast<std::size_t>(f) * 36];
       for (int a = 0; a < 3; ++a) {
         const int va = var[t[a]];
         if (va < 0) continue;
         G[2 * va] += grad[f][2 * a];
         G[2 * va + 1] += grad[f][2 * a + 1];
-        for (int b = 0; b < 3; ++b) {
-          const int vb = var[t[b]];
-          if (vb < 0) continue;
-          for (int i = 0; i < 2; ++i)
-            for (int j = 0; j < 2; ++j)
-              trip.emplace_back(2 * va + i, 2 * vb + j, hess[f](2 * a + i, 2 * b + j));
-        }
       }
+      for (int k = 0; k < 36; ++k)
+        if (slot[k] >= 0) values[slot[k]] += hess[f](k / 6, k % 6);
     }
-    for (const auto& tr : trip)
-      if (tr.row() == tr.col()) diag[tr.row()] += tr.value();
-    const double dmax = std::max(diag.maxCoeff(), 1e-300);
-    for (int i = 0; i < 2 * n_free; ++i) trip.emplace_back(i, i, 1e-9 * dmax + 1e-12 * diag[i]);
-    Eigen::SparseMatrix<double> Hs(2 * n_free, 2 * n_free);
-    Hs.setFromTriplets(trip.begin(), trip.end());
-    if (!analyzed) {
-      solver.analyzePattern(Hs);
-      analyzed = true;
+    double dmax = 1e-300;
+    for (int i = 0; i < n_unknowns; ++i) dmax = std::max(dmax, values[pattern.diagonal_slot[i]]);
+    for (int i = 0; i < n_unknowns; ++i) {
+      double& d = values[pattern.diagonal_slot[i]];
+      d += 1e-9 * dmax + 1e-12 * d;
     }
-    solver.factorize(Hs);
-    if (solver.info() != Eigen::Success) break;
-    D = -solver.solve(G);
+    st.seconds_hessian += hessian_watch.seconds();
+
+    Stopwatch solve_watch;
+    {
+      ScopedSerialBlas serial;
+      if (!analyzed) {
+        cholesky.analyzePattern(H);  // the pattern is fixed for the whole call
+        analyzed = true;
+      }
+      cholesky.factorize(H);
+      if (cholesky.info() != Eigen::Success) break;
+      D = -cholesky.solve(G);
+    }
+    st.seconds_solve += solve_watch.seconds();
     if (!D.allFinite()) break;
     const double slope = G.dot(D);
     if (!(slope < 0.0)) break;
+
+    Stopwatch ls_watch;
     bool accepted = false;
     double t = 1.0;
+    double rel = 0.0;
     for (int ls = 0; ls < 30; ++ls, t *= 0.5) {
       for (Index v = 0; v < nv; ++v) {
         const int k = var[v];
@@ -177,6 +361,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
         feasible = is_positive_spherical_triangle(cand[tf[0]], cand[tf[1]], cand[tf[2]]);
       }
       if (!feasible) continue;
+      // Degree 1: all triangles positive and total area 4π, so the map is still an embedding.
       double area = 0.0;
       for (Index f = 0; f < nf; ++f) {
         const Face& tf = faces[f];
@@ -184,17 +369,17 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
       }
       if (std::abs(area - kFourPi) > 1e-6 * kFourPi) continue;
       const double enew = total(cand.data());
-      if (enew <= ecur + 1e-4 * t * slope) {
-        const double rel = (ecur - enew) / ecur;
+      if (enew <= ecur + 1e-4 * t * slope) {  // Armijo
+        rel = (ecur - enew) / ecur;
         std::copy(cand.begin(), cand.end(), pr.sphere);
         ecur = enew;
         accepted = true;
         ++st.iterations;
-        if (rel < relative_tolerance) it = max_iterations;
         break;
       }
     }
-    if (!accepted) break;
+    st.seconds_line_search += ls_watch.seconds();
+    if (!accepted || rel < options.relative_tolerance) break;
   }
   st.energy_after = ecur;
   return st;

@@ -1,9 +1,12 @@
 // Internal: projected-Newton steps on all vertices at once (an addition to the paper's
 // one-vertex-at-a-time relaxation, which converges slowly on smooth, low-frequency distortion).
-// Per-face 6×6 Hessians of the stretch energy in tangent coordinates (finite differences),
-// projected to positive definite, assembled and solved with a sparse Cholesky; the step is
-// backtracked until every spherical triangle stays positive, the spherical area stays 4π and
-// the energy decreases, so the map stays an embedding.
+// Per-face 6×6 Hessians of the stretch energy in tangent coordinates (finite differences of a
+// frozen quadrature, 10 evaluations per face thanks to rotation invariance), projected to
+// positive definite, assembled into a fixed sparse pattern and solved by a supernodal Cholesky
+// (CHOLMOD). The step is backtracked until every spherical triangle stays positive, the
+// spherical area stays 4π and the energy decreases (Armijo), so the map stays an embedding.
+// (Measured and dropped: reusing a level's first factor to precondition CG on later steps —
+// 20 CG iterations did not reach 1e-2 and the steps were worse than fresh factorizations.)
 #pragma once
 
 #include <cstdint>
@@ -22,17 +25,31 @@ struct GlobalNewtonProblem {
   Vec3* sphere = nullptr;           // in/out
   const double* face_weight = nullptr;
   const std::uint8_t* fixed = nullptr;  // may be null
+  const Mat3* face_metric = nullptr;    // may be null: per-face inverse metric (stretch.h)
+};
+
+struct GlobalNewtonOptions {
+  int max_iterations = 10;
+  /// Stop when an accepted step lowers the energy by less than this fraction.
+  double relative_tolerance = 1e-4;
+  int threads = 1;
+  /// Face Hessians from 10 energy evaluations (rotation invariance, see global_newton.cpp)
+  /// instead of 28; only without a metric.
+  bool reduced_hessian = true;
 };
 
 struct GlobalNewtonStats {
   int iterations = 0;
   double energy_before = 0.0;
   double energy_after = 0.0;
+  double seconds_hessian = 0.0;
+  double seconds_solve = 0.0;
+  double seconds_line_search = 0.0;
 };
 
 /// Up to `max_iterations` steps; stops when an accepted step lowers the energy by less than
-/// `relative_tolerance` or no step is accepted. `threads` ≥ 1; results do not depend on it.
+/// `relative_tolerance` or no step is accepted. Results do not depend on `threads`.
 GlobalNewtonStats global_newton(const GlobalNewtonProblem& problem, const StretchOptions& stretch,
-                                int max_iterations, double relative_tolerance, int threads);
+                                const GlobalNewtonOptions& options);
 
 }  // namespace globe::detail

@@ -14,21 +14,22 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
 void VertexRelaxer::gather(Index v, std::span<const Index> vf, const std::vector<Face>& faces,
-                           const Vec3* positions, const Vec3* sphere, const double* face_weight) {
+                           const Vec3* positions, const Vec3* sphere, const double* face_weight,
+                           const Mat3* face_metric) {
   star_.clear();
   for (Index f : vf) {
     const Face& t = faces[f];
     int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
     const Index b = t[(k + 1) % 3], c = t[(k + 2) % 3];
     star_.push_back({positions[v], positions[b], positions[c], sphere[b], sphere[c],
-                     face_weight ? face_weight[f] : 1.0});
+                     face_weight ? face_weight[f] : 1.0, face_metric ? &face_metric[f] : nullptr});
   }
 }
 
 double VertexRelaxer::energy(const Vec3& p) const {
   double e = 0.0;
   for (const StarFace& s : star_)
-    e += s.weight * face_stretch(s.pv, s.pb, s.pc, p, s.sb, s.sc, stretch_).energy;
+    e += s.weight * face_stretch(s.pv, s.pb, s.pc, p, s.sb, s.sc, stretch_, s.metric).energy;
   return std::isfinite(e) ? e : kInf;
 }
 
@@ -269,7 +270,8 @@ RelaxStats relax_vertices(const RelaxProblem& pr, VertexRelaxer& relaxer,
     }
     prio[v] = 0.0;
     ++stats.visits;
-    relaxer.gather(v, pr.vertex_faces(v), faces, pr.positions, pr.sphere, pr.face_weight);
+    relaxer.gather(v, pr.vertex_faces(v), faces, pr.positions, pr.sphere, pr.face_weight,
+                   pr.face_metric);
     const auto o = relaxer.optimize(pr.sphere[v]);
     if (!o.moved) continue;
     ++stats.moves;

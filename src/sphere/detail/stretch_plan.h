@@ -1,0 +1,27 @@
+// Internal: face_stretch with its discrete choices frozen. The numerical integration of §3.4
+// picks which edge to split (the longest) and how deep to subdivide (by chord length); both
+// jump when a triangle is perturbed across a tie, and a finite difference across such a jump is
+// garbage. Derivatives are therefore taken of a fixed quadrature: the plan made at the
+// unperturbed point (its split edge, and each half subdivided uniformly to the deepest level
+// the adaptive rule used there).
+#pragma once
+
+#include "globe/sphere/stretch.h"
+
+namespace globe::detail {
+
+struct FaceStretchPlan {
+  int split_edge = 0;  // corners (e, e+1) are split from corner e+2 (mod 3)
+  bool split = true;
+  int depth[2] = {0, 0};  // uniform subdivision depth of each half (depth[0] if not split)
+};
+
+FaceStretchPlan plan_face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
+                                  const Vec3& b, const Vec3& c, const StretchOptions& options,
+                                  const Mat3* metric = nullptr);
+
+FaceStretch face_stretch_planned(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
+                                 const Vec3& b, const Vec3& c, const StretchOptions& options,
+                                 const Mat3* metric, const FaceStretchPlan& plan);
+
+}  // namespace globe::detail
