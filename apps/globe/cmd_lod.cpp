@@ -64,9 +64,10 @@ void run_lod(const LodArgs& a) {
   unstrip(read_exr(dir / "geometry.exr"), grid, positions, &valid, (dir / "geometry.exr").string());
   if (std::filesystem::exists(dir / "normals.exr"))
     unstrip(read_exr(dir / "normals.exr"), grid, normals, nullptr, (dir / "normals.exr").string());
+  // Levels first: a non-power-of-two n fails here, before any progress line is printed.
+  const std::vector<LodLevel> levels = geometry_image_lod(grid, positions, valid, normals);
   const Progress progress = make_progress_printer(a.common.quiet);
   report_progress(progress, "lod", 0.0);
-  const std::vector<LodLevel> levels = geometry_image_lod(grid, positions, valid, normals);
   nlohmann::json out;
   out["input"] = a.input;
   out["domain"] = domain_name(type);

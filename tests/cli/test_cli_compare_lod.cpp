@@ -202,7 +202,8 @@ TEST_F(LodCli, NonPowerOfTwoIsAClearError) {
   auto r = test::run_cli("remesh " + q(test::data_dir() / "spot.obj") +
                          " --domain octa -n 12 --effort 0 --no-metrics --quiet -o " + q(r12));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = test::run_cli("lod " + q(r12) + " -o " + q(root() / "lod12") + " --quiet");
+  // Without --quiet too: the error is the only line on stderr (no progress line before it).
+  r = test::run_cli("lod " + q(r12) + " -o " + q(root() / "lod12"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_EQ(r.err,
             "globe: error: lod: n = 12 is not a power of two; remesh with n = 2^k (e.g. 128) to "

@@ -149,5 +149,28 @@ TEST(Compare, SharedCandidatesGiveTheSameDistances) {
   }
 }
 
+TEST(Compare, SharedCandidatesStayExactFarFromTheOrigin) {
+  // The scan's rounding margins are relative: 10^3 away from the origin, where coordinates carry
+  // 1e-13 of rounding, shared candidates must still find the same closest triangles.
+  Mesh x = shapes::icosphere(1), y = bumpy_sphere();
+  const Vec3 offset(1000.0, -2000.0, 500.0);
+  for (Vec3& p : x.positions) p += offset;
+  for (Vec3& p : y.positions) p += offset;
+  const CompareOptions shared{.samples = 40000, .seed = 5};
+  CompareOptions per_sample = shared;
+  per_sample.shared_candidates = false;
+  for (const auto& [a, b] : {std::pair{&x, &y}, std::pair{&y, &x}}) {
+    const SurfaceDistance s1 = surface_distance(*a, *b, shared);
+    const SurfaceDistance s2 = surface_distance(*a, *b, per_sample);
+    EXPECT_GT(s1.rms, 0.01);
+    EXPECT_NEAR(s1.rms, s2.rms, 1e-10 * s2.rms);
+    EXPECT_NEAR(s1.max, s2.max, 1e-10 * s2.max);
+  }
+  // Translation moves a few samples between faces (areas round differently), nothing more.
+  const SurfaceDistance far = surface_distance(x, y, shared);
+  const SurfaceDistance near = surface_distance(shapes::icosphere(1), bumpy_sphere(), shared);
+  EXPECT_NEAR(far.rms, near.rms, 1e-3 * near.rms);
+}
+
 }  // namespace
 }  // namespace globe
