@@ -18,6 +18,7 @@ struct DomainMetricField::Data {
   std::vector<Mat3> T_face;    // #T
   std::vector<Mat3> T_vertex;  // #V (smooth only)
   bool smooth = true;
+  bool fill_normal = false;
   std::optional<SphereLocator> locator;
 };
 
@@ -54,6 +55,7 @@ DomainMetricField::DomainMetricField(const DomainMap& map,
   auto d = std::make_shared<Data>();
   d->n = n;
   d->smooth = options.smooth;
+  d->fill_normal = options.fill_normal;
   const DomainTessellation tess = tessellate_domain(map.type(), n);
   d->sphere = map_tessellation(tess, map);
   d->faces = tess.triangles;
@@ -120,11 +122,18 @@ Mat3 DomainMetricField::operator()(const Vec3& s) const {
   const double len = s.norm();
   const Vec3 p = len > 0.0 ? Vec3(s / len) : Vec3(Vec3::UnitZ());
   const SphereLocation loc = data_->locator->locate(p);
-  if (!data_->smooth) return project_tangent(data_->T_face[loc.face], p);
-  const Face& f = data_->faces[loc.face];
-  const Mat3 T = loc.bary[0] * data_->T_vertex[f[0]] + loc.bary[1] * data_->T_vertex[f[1]] +
-                 loc.bary[2] * data_->T_vertex[f[2]];
-  return project_tangent(T, p);
+  Mat3 T;
+  if (!data_->smooth) {
+    T = project_tangent(data_->T_face[loc.face], p);
+  } else {
+    const Face& f = data_->faces[loc.face];
+    T = project_tangent(loc.bary[0] * data_->T_vertex[f[0]] + loc.bary[1] * data_->T_vertex[f[1]] +
+                            loc.bary[2] * data_->T_vertex[f[2]],
+                        p);
+  }
+  if (data_->fill_normal)
+    T += std::sqrt(std::max(0.0, tangent_determinant(T))) * (p * p.transpose());
+  return T;
 }
 
 Index DomainMetricField::n_triangles() const {

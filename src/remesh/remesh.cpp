@@ -15,7 +15,8 @@ namespace globe {
 
 SphereParamOptions remesh_param_options(const RemeshOptions& options, SphereParamOptions base) {
   if (!options.modulate_metric) return base;
-  base.sphere_metric = DomainMetricField(DomainMap(options.domain, options.map));
+  base.sphere_metric =
+      DomainMetricField(DomainMap(options.domain, options.map), {.fill_normal = true});
   base.canonical_orientation = false;
   return base;
 }

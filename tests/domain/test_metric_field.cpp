@@ -165,6 +165,20 @@ TEST(MetricField, MeanTraceIsTheDomainMapStretch) {
   }
 }
 
+// fill_normal adds μ s sᵀ (μ the tangent part's geometric-mean eigenvalue): the tangent part is
+// untouched and T becomes positive definite.
+TEST(MetricField, FillNormalKeepsTheTangentPart) {
+  const DomainMap map(DomainType::Tetrahedron);
+  const DomainMetricField plain(map), filled(map, {.fill_normal = true});
+  for (const Vec3& s : random_directions(200, 5)) {
+    const Mat3 T = plain(s), F = filled(s);
+    const Mat3 P = Mat3::Identity() - s * s.transpose();
+    EXPECT_LT((P * F * P - T).norm(), 1e-12 * T.norm());
+    EXPECT_LT((F * s - std::sqrt(tangent_determinant(T)) * s).norm(), 1e-12 * T.norm());
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat3>(F).eigenvalues()[0], 1e-3);
+  }
+}
+
 TEST(MetricField, UsableAsSphereMetricAndRejectsBadN) {
   const DomainMetricField field(DomainMap(DomainType::Cube));
   EXPECT_EQ(field.n(), DomainMap(DomainType::Cube).stored_n());

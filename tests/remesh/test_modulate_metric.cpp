@@ -2,6 +2,8 @@
 // metric of the chosen domain's D → S map, so that S → M minimizes the stretch of D → M.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "globe/domain/metric_field.h"
 #include "globe/remesh/remesh.h"
 
@@ -29,11 +31,13 @@ TEST(ModulateMetric, OnSetsTheDomainMapMetric) {
     ASSERT_TRUE(o.sphere_metric) << domain_name(type);
     EXPECT_FALSE(o.canonical_orientation);  // the sphere must stay aligned with the domain map
     EXPECT_EQ(o.seed, 7u);
-    const DomainMetricField field(DomainMap(type, r.map));
+    // The domain map's field, with the normal direction filled (see DomainMetricFieldOptions).
+    const DomainMetricField field(DomainMap(type, r.map), {.fill_normal = true});
     for (const Vec3& s : {Vec3(0.2, 0.5, -0.8).normalized(), Vec3(-1, 0, 0)}) {
       const Mat3 T = o.sphere_metric(s);
-      EXPECT_LT((T * s).norm(), 1e-12);
       EXPECT_LT((T - field(s)).norm(), 1e-12);
+      const Mat3 P = Mat3::Identity() - s * s.transpose();
+      EXPECT_NEAR(s.dot(T * s), std::sqrt(tangent_determinant(P * T * P)), 1e-12);
     }
   }
   // The flat octahedron's metric (the square's) differs from the octahedron's.

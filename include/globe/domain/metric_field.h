@@ -27,6 +27,14 @@ struct DomainMetricFieldOptions {
   /// the barycentrics of the containing spherical triangle), friendlier to Newton steps; false:
   /// piecewise constant per triangle (then ∫ 1/√det T dA_S = 4π holds exactly up to quadrature).
   bool smooth = true;
+  /// Add μ s sᵀ, μ = √det of the tangent part (its geometric-mean eigenvalue), so T is positive
+  /// definite in 3D; the tangent-plane part (all the energy of tangent vectors) is unchanged.
+  /// The sphere optimizer (023f12a) freezes each face's metric at its spherical centroid between
+  /// refreshes and applies it to chord edges that are not tangent there; with T s = 0 their normal
+  /// component is discarded and the optimization degrades badly (cow, effort 2: the identity
+  /// metric I − s sᵀ gives S → M 0.232 instead of 0.435; I gives 0.435). remesh_param_options
+  /// turns this on. Off (default): T s = 0 exactly.
+  bool fill_normal = false;
 };
 
 /// T(s) of a domain map D → S (see the header comment). Cheap to copy (shared immutable data),
@@ -39,7 +47,8 @@ class DomainMetricField {
   explicit DomainMetricField(const DomainMap& map, const DomainMetricFieldOptions& options = {});
 
   /// T(s) for a unit vector s (any nonzero vector; it is normalized): a symmetric positive
-  /// semi-definite 3 × 3 matrix with T s = 0 whose restriction to the tangent plane is K Kᵀ.
+  /// semi-definite 3 × 3 matrix with T s = 0 whose restriction to the tangent plane is K Kᵀ
+  /// (with fill_normal: T s = μ s instead).
   Mat3 operator()(const Vec3& s) const;
 
   /// Number of tessellation triangles (the resolution of the field).
