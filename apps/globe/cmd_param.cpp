@@ -145,6 +145,18 @@ void run_param(const ParamArgs& a) {
     j["spherical_area"] = r.spherical_area;
     j["vertex_visits"] = r.vertex_visits;
     j["global_relaxations"] = r.global_relaxations;
+    j["global_newton_iterations"] = r.global_newton_iterations;
+    j["seconds_newton_hessians"] = r.seconds_newton_hessians;
+    j["seconds_newton_solves"] = r.seconds_newton_solves;
+    nlohmann::json levels = nlohmann::json::array();
+    for (const SphereParamLevel& l : r.levels)
+      levels.push_back({{"vertices", l.vertices},
+                        {"newton_iterations", l.newton_iterations},
+                        {"healed_vertices", l.healed_vertices},
+                        {"energy_before", l.energy_before},
+                        {"energy_after", l.energy_after},
+                        {"seconds", l.seconds}});
+    j["levels"] = levels;
     j["converged"] = r.converged;
     j["seconds_pm"] = r.seconds_pm;
     j["seconds_param"] = r.seconds_param;

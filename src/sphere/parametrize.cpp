@@ -189,7 +189,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
     metric_data = face_metric.data();
     prob.face_metric = metric_data;
   };
-  auto heal = [&] {
+  auto heal = [&]() -> Index {
     const Index nf = ref.n_faces();
     double etot = 0.0, atot = 0.0;
     std::vector<double> density(nf);
@@ -208,15 +208,19 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
         for (Index c : ref.faces()[f]) heal_seeds.push_back(c);
     std::sort(heal_seeds.begin(), heal_seeds.end());
     heal_seeds.erase(std::unique(heal_seeds.begin(), heal_seeds.end()), heal_seeds.end());
-    if (heal_seeds.empty()) return;
+    if (heal_seeds.empty()) return 0;
     const auto st = detail::relax_vertices(prob, relaxer, heal_seeds, 1e-3,
                                            static_cast<std::int64_t>(20) * heal_seeds.size());
     r.vertex_visits += st.visits;
+    return static_cast<Index>(heal_seeds.size());
   };
   auto global = [&](double threshold, int newton_steps, double tolerance) {
+    Stopwatch level_watch;
+    SphereParamLevel level;
+    level.vertices = ref.n_vertices();
     prob.n_vertices = ref.n_vertices();
     update_metric(0);
-    heal();
+    level.healed_vertices = heal();
     if (newton_steps > 0) {
       detail::GlobalNewtonProblem gp;
       gp.faces = &ref.faces();
@@ -234,6 +238,9 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
       r.global_newton_iterations += gs.iterations;
       r.seconds_newton_hessians += gs.seconds_hessian;
       r.seconds_newton_solves += gs.seconds_solve;
+      level.newton_iterations = gs.iterations;
+      level.energy_before = gs.energy_before;
+      level.energy_after = gs.energy_after;
     }
     if (threshold < 1.0) {
       const auto st = detail::relax_vertices(prob, relaxer, {}, threshold,
@@ -242,6 +249,8 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
       r.converged = r.converged && st.converged;
     }
     ++r.global_relaxations;
+    level.seconds = level_watch.seconds();
+    r.levels.push_back(level);
   };
 
   global(1.0, sch.level_newton, sch.level_tolerance);

@@ -68,6 +68,16 @@ struct SphereParamOptions {
   int final_newton_iterations = -1;
 };
 
+/// One global relaxation of the coarse-to-fine schedule (a "level").
+struct SphereParamLevel {
+  Index vertices = 0;           ///< #V of the progressive mesh at that point
+  int newton_iterations = 0;    ///< accepted all-vertex Newton steps
+  Index healed_vertices = 0;    ///< seeds of the healing pass
+  double energy_before = 0.0;   ///< optimized energy (with regularizer) entering the level
+  double energy_after = 0.0;
+  double seconds = 0.0;
+};
+
 struct SphereParamResult {
   /// #V unit vectors, one per input vertex, in input order.
   std::vector<Vec3> sphere_points;
@@ -82,6 +92,7 @@ struct SphereParamResult {
   int global_newton_iterations = 0;      ///< accepted all-vertex Newton steps
   double seconds_newton_hessians = 0.0;  ///< of seconds_param: face Hessians + assembly
   double seconds_newton_solves = 0.0;    ///< of seconds_param: sparse Cholesky
+  std::vector<SphereParamLevel> levels;  ///< every global relaxation, coarse to fine
   bool converged = true;                 ///< false if a visit cap stopped a pass early
   double seconds_pm = 0.0;               ///< building the progressive mesh
   double seconds_param = 0.0;            ///< coarse-to-fine optimization
