@@ -1,7 +1,8 @@
 // Geometric accuracy between two surfaces, as Table 3 of Praun & Hoppe 2003 (§5) measures it:
 // d_XY = root-mean-square over dense area-uniform samples of surface X of the exact distance to
-// surface Y (point-to-triangle through an AABB tree), d = sqrt((d_AB^2 + d_BA^2) / 2) and
-// PSNR = 20 log10(peak / d) with peak = bounding-box diagonal of A (the original).
+// surface Y (point-to-triangle through an AABB tree, metrics/triangle_bvh.h),
+// d = sqrt((d_AB^2 + d_BA^2) / 2) and PSNR = 20 log10(peak / d) with peak = bounding-box diagonal
+// of A (the original).
 // Samples are stratified per face by area with a per-face random stream, so results depend only on
 // the seed, never on the thread count.
 #pragma once
@@ -15,12 +16,13 @@ namespace globe {
 
 struct CompareOptions {
   /// Samples drawn on each surface (≥ 1). Face f receives its area share of them (cumulative
-  /// rounding, so the total is exact); 10^6 gives PSNR to about ±0.01 dB on Table 3 models.
+  /// rounding, so the total is exact); 10^6 gives PSNR to about ±0.01 dB on Table 3 models
+  /// (bunny vs its octa n = 128 remesh: ±0.01 dB over seeds, 0.03 dB lower mean at 10^5).
   std::int64_t samples = 1'000'000;
   /// Seed of the per-face random streams (same seed → same samples and same numbers).
   std::uint64_t seed = 1;
   /// Faces of X with ≥ 3 samples gather the triangles of Y near them once and scan only those
-  /// for each sample (same distances, ~2× fewer hierarchy visits); false queries the hierarchy
+  /// for each sample (same distances, ~12 % faster on the bunny); false queries the hierarchy
   /// for every sample (kept to test that both give the same numbers).
   bool shared_candidates = true;
 };
