@@ -221,7 +221,11 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
     prob.n_vertices = ref.n_vertices();
     update_metric(0);
     level.healed_vertices = heal();
-    if (newton_steps > 0) {
+    if (newton_steps > 0 && ref.n_vertices() > options.newton_max_vertices) {
+      const auto st = detail::relax_vertices(prob, relaxer, {}, 1e-4,
+                                             static_cast<std::int64_t>(4) * prob.n_vertices);
+      r.vertex_visits += st.visits;
+    } else if (newton_steps > 0) {
       detail::GlobalNewtonProblem gp;
       gp.faces = &ref.faces();
       gp.n_faces = ref.n_faces();

@@ -58,6 +58,45 @@ TEST(Parametrize, ElongatedShapeKeepsEmbedding) {
   EXPECT_GT(r.stretch_efficiency, 0.3);
 }
 
+// Every level is recorded, coarse to fine, ending at the full mesh; Newton never raises the
+// energy; the last level's energy is within a few per mille of the measured plain energy
+// (it adds the regularizer and integrates more coarsely).
+TEST(Parametrize, LevelsAreRecordedAndDescend) {
+  Mesh m = shapes::icosphere(4);
+  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y(), 0.7 * p.z());
+  const SphereParamResult r = parametrize_sphere(m, {.effort = 0});
+  expect_embedding(m, r);
+  ASSERT_GE(r.levels.size(), 3u);
+  EXPECT_EQ(r.levels.front().vertices, 4);
+  EXPECT_EQ(r.levels.back().vertices, m.n_vertices());
+  int steps = 0;
+  for (std::size_t i = 0; i < r.levels.size(); ++i) {
+    if (i > 0) {
+      EXPECT_GT(r.levels[i].vertices, r.levels[i - 1].vertices);
+    }
+    EXPECT_LE(r.levels[i].energy_after, r.levels[i].energy_before) << i;
+    steps += r.levels[i].newton_iterations;
+  }
+  EXPECT_EQ(steps, r.global_newton_iterations);
+  EXPECT_GT(steps, 0);
+  EXPECT_NEAR(r.levels.back().energy_after, kFourPi / r.stretch_efficiency,
+              0.02 * kFourPi / r.stretch_efficiency);
+}
+
+// Above newton_max_vertices a level relaxes one vertex at a time instead (the large-mesh
+// path): still an embedding, close in quality on a smooth shape.
+TEST(Parametrize, LevelsAboveNewtonCapRelaxVertices) {
+  Mesh m = shapes::icosphere(4);
+  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y(), 0.7 * p.z());
+  SphereParamOptions o{.effort = 0};
+  const SphereParamResult newton = parametrize_sphere(m, o);
+  o.newton_max_vertices = 300;
+  const SphereParamResult capped = parametrize_sphere(m, o);
+  expect_embedding(m, capped);
+  EXPECT_LT(capped.global_newton_iterations, newton.global_newton_iterations);
+  EXPECT_GT(capped.stretch_efficiency, newton.stretch_efficiency - 0.05);
+}
+
 TEST(Parametrize, DeterministicAcrossThreadCounts) {
   Mesh m = shapes::icosphere(4);  // 5120 faces: large enough for the parallel face loops
   for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y() + 0.3 * p.x() * p.x(), p.z());

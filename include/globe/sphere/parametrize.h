@@ -66,14 +66,19 @@ struct SphereParamOptions {
   int level_newton_iterations = -1;
   /// ... in the final relaxation.
   int final_newton_iterations = -1;
+  /// Levels with more vertices than this replace the all-vertex Newton steps by a one-vertex
+  /// priority-queue relaxation (up to 4 visits per vertex): the sparse Cholesky grows like
+  /// n^1.5 and dominates beyond ~200k vertices, while coarse-to-fine has already fixed the
+  /// low frequencies there.
+  Index newton_max_vertices = 200000;
 };
 
 /// One global relaxation of the coarse-to-fine schedule (a "level").
 struct SphereParamLevel {
-  Index vertices = 0;           ///< #V of the progressive mesh at that point
-  int newton_iterations = 0;    ///< accepted all-vertex Newton steps
-  Index healed_vertices = 0;    ///< seeds of the healing pass
-  double energy_before = 0.0;   ///< optimized energy (with regularizer) entering the level
+  Index vertices = 0;          ///< #V of the progressive mesh at that point
+  int newton_iterations = 0;   ///< accepted all-vertex Newton steps
+  Index healed_vertices = 0;   ///< seeds of the healing pass
+  double energy_before = 0.0;  ///< optimized energy (with regularizer) entering the level
   double energy_after = 0.0;
   double seconds = 0.0;
 };
