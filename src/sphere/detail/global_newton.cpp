@@ -264,7 +264,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     return std::isfinite(e) ? e : kInf;
   };
 
-  std::vector<Vec3> U(nv), W(nv), cand(nv);
+  std::vector<Vec3> U(nv), W(nv), cand(nv), cand2(nv);
   std::vector<Vec6> grad(nf);
   std::vector<Mat6> hess(nf);
   Eigen::VectorXd G(n_unknowns), D(n_unknowns);
@@ -345,38 +345,47 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     if (!(slope < 0.0)) break;
 
     Stopwatch ls_watch;
-    bool accepted = false;
-    double t = 1.0;
-    double rel = 0.0;
-    for (int ls = 0; ls < 30; ++ls, t *= 0.5) {
+    // Energy of the step t·D written into `out`, +inf if a triangle would flip or the degree
+    // changed (all triangles positive and total area 4π: still an embedding).
+    auto try_step = [&](double t, std::vector<Vec3>& out) {
       for (Index v = 0; v < nv; ++v) {
         const int k = var[v];
-        cand[v] =
+        out[v] =
             k < 0 ? pr.sphere[v]
                   : Vec3((pr.sphere[v] + t * (D[2 * k] * U[v] + D[2 * k + 1] * W[v])).normalized());
       }
-      bool feasible = true;
-      for (Index f = 0; f < nf && feasible; ++f) {
+      for (Index f = 0; f < nf; ++f) {
         const Face& tf = faces[f];
-        feasible = is_positive_spherical_triangle(cand[tf[0]], cand[tf[1]], cand[tf[2]]);
+        if (!is_positive_spherical_triangle(out[tf[0]], out[tf[1]], out[tf[2]])) return kInf;
       }
-      if (!feasible) continue;
-      // Degree 1: all triangles positive and total area 4π, so the map is still an embedding.
       double area = 0.0;
       for (Index f = 0; f < nf; ++f) {
         const Face& tf = faces[f];
-        area += spherical_triangle_area(cand[tf[0]], cand[tf[1]], cand[tf[2]]);
+        area += spherical_triangle_area(out[tf[0]], out[tf[1]], out[tf[2]]);
       }
-      if (std::abs(area - kFourPi) > 1e-6 * kFourPi) continue;
-      const double enew = total(cand.data());
-      if (enew <= ecur + 1e-4 * t * slope) {  // Armijo
-        rel = (ecur - enew) / ecur;
-        std::copy(cand.begin(), cand.end(), pr.sphere);
-        ecur = enew;
-        accepted = true;
-        ++st.iterations;
-        break;
+      if (std::abs(area - kFourPi) > 1e-6 * kFourPi) return kInf;
+      return total(out.data());
+    };
+    bool accepted = false;
+    double rel = 0.0;
+    double t = 1.0;
+    for (int ls = 0; ls < 30; ++ls, t *= 0.5) {
+      double enew = try_step(t, cand);
+      if (!(enew <= ecur + 1e-4 * t * slope)) continue;  // Armijo
+      // A full step that was accepted: the clamped Hessians overestimate the curvature, so a
+      // longer step often does better still (measured: fewer steps per level).
+      for (double tx = 2.0 * t; t == 1.0 && options.extrapolate && tx <= 8.0; tx *= 2.0) {
+        const double ex = try_step(tx, cand2);
+        if (!(ex < enew)) break;
+        enew = ex;
+        std::swap(cand, cand2);
       }
+      rel = (ecur - enew) / ecur;
+      std::copy(cand.begin(), cand.end(), pr.sphere);
+      ecur = enew;
+      accepted = true;
+      ++st.iterations;
+      break;
     }
     st.seconds_line_search += ls_watch.seconds();
     if (!accepted || rel < options.relative_tolerance) break;

@@ -36,6 +36,8 @@ struct GlobalNewtonOptions {
   /// Face Hessians from 10 energy evaluations (rotation invariance, see global_newton.cpp)
   /// instead of 28; only without a metric.
   bool reduced_hessian = true;
+  /// After an accepted full step, try 2, 4, 8 times as long while the energy keeps falling.
+  bool extrapolate = true;
 };
 
 struct GlobalNewtonStats {
