@@ -27,8 +27,6 @@ if(NOT OPENMESH_INCLUDE_DIR OR NOT OPENMESH_CORE_LIBRARY)
   message(FATAL_ERROR "globe needs OpenMesh: install it with `sudo apt-get install libopenmesh-dev` (or run scripts/setup)")
 endif()
 
-# CGAL (header-only, AABB tree for surface distances); GMP/MPFR come with it.
-globe_require(CGAL libcgal-dev)
 globe_require_header(STB_INCLUDE_DIR stb_image_write.h libstb-dev)
 globe_require_header(TINYEXR_INCLUDE_DIR tinyexr.h libtinyexr-dev)
 find_library(TINYEXR_LIBRARY NAMES tinyexr)
@@ -51,7 +49,7 @@ target_include_directories(globe_thirdparty_private SYSTEM INTERFACE ${OPENMESH_
   ${STB_INCLUDE_DIR} ${TINYEXR_INCLUDE_DIR})
 target_compile_definitions(globe_thirdparty_private INTERFACE _USE_MATH_DEFINES)
 target_include_directories(globe_thirdparty_private SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(globe_thirdparty_private INTERFACE ${OPENMESH_CORE_LIBRARY} CGAL::CGAL
+target_link_libraries(globe_thirdparty_private INTERFACE ${OPENMESH_CORE_LIBRARY}
   ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 if(OPENMESH_TOOLS_LIBRARY)
   target_link_libraries(globe_thirdparty_private INTERFACE ${OPENMESH_TOOLS_LIBRARY})
