@@ -175,6 +175,7 @@ void run_remesh(const RemeshArgs& a) {
   j["non_hole_vertices"] = r.remesh.mesh.n_vertices();
   j["remesh_boundary_loops"] = static_cast<Index>(find_boundary_loops(r.remesh.mesh).size());
   j["invalid_samples"] = r.samples.invalid_samples;
+  j["hole_cell_samples"] = r.hole_cell_samples;
   j["unlocated_samples"] = r.samples.unlocated_samples;
   j["dropped_faces"] = r.remesh.dropped_faces;
   j["stretch_efficiency_sm"] =

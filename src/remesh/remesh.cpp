@@ -1,6 +1,7 @@
 #include "globe/remesh/remesh.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -41,6 +42,38 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
   r.samples = sample_surface(mesh, sphere_points, r.sphere_points, options.sample, progress);
   r.seconds_locator = r.samples.seconds_locator;
   r.seconds_sampling = r.samples.seconds_sampling;
+
+  // Hole faces shrink on the sphere (their energy is down-weighted) and may fall between samples;
+  // the remesh would then bridge the hole with triangles far from the surface. Every grid cell
+  // containing the spherical centroid of a hole face gets its corners (and their duplicates)
+  // invalidated, so the hole stays open in the remesh.
+  if (options.open_hole_cells && !mesh.hole_faces.empty()) {
+    const DomainGrid& g = r.grid;
+    const bool wraps = g.type == DomainType::Tetrahedron;
+    const int cells_x = wraps ? g.width : g.width - 1, cells_y = g.height - 1;
+    std::vector<std::uint8_t> bad(static_cast<std::size_t>(g.n_unique()), 0);
+    for (Index f = 0; f < mesh.n_faces(); ++f) {
+      if (!mesh.is_hole_face(f)) continue;
+      const Face& t = mesh.faces[f];
+      const Vec3 c = sphere_points[t[0]] + sphere_points[t[1]] + sphere_points[t[2]];
+      if (!(c.norm() > 0.0)) continue;
+      const GridCoord gc = domain_to_grid(g, map.to_domain(c.normalized()));
+      const int i = std::clamp(static_cast<int>(std::floor(gc.x)), 0, std::max(cells_x - 1, 0));
+      const int j = std::clamp(static_cast<int>(std::floor(gc.y)), 0, std::max(cells_y - 1, 0));
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) {
+          const int ii = wraps ? (i + di) % g.width : std::min(i + di, g.width - 1);
+          const int jj = std::min(j + dj, g.height - 1);
+          bad[g.unique_id[g.index(gc.chart, ii, jj)]] = 1;
+        }
+    }
+    for (Index k = 0; k < g.n_samples(); ++k)
+      if (bad[g.unique_id[k]] && r.samples.valid[k]) {
+        r.samples.valid[k] = 0;
+        ++r.samples.invalid_samples;
+        ++r.hole_cell_samples;
+      }
+  }
 
   watch.reset();
   r.remesh = build_remesh(r.grid, r.samples);

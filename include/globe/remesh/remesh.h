@@ -59,6 +59,10 @@ struct RemeshOptions {
   /// of D → M instead of S → M by modulating the sphere optimizer's metric with this domain's
   /// D → S map (remesh_param_options). remesh_geometry_image itself ignores it.
   bool modulate_metric = false;
+  /// Inputs with hole faces: also invalidate the corner samples of every grid cell that contains
+  /// the spherical centroid of a hole face. Down-weighted hole faces shrink on the sphere and can
+  /// fall between samples; without this the remesh bridges such holes with long triangles.
+  bool open_hole_cells = true;
 };
 
 /// Parametrization options for remeshing over options.domain: `base`, plus, when
@@ -81,6 +85,8 @@ struct RemeshResult {
   /// embedding) and the sum of signed spherical areas (4π for an embedding).
   Index flipped_triangles = 0;
   double spherical_area = 0.0;
+  /// Samples invalidated by open_hole_cells (included in samples.invalid_samples).
+  Index hole_cell_samples = 0;
   CompareResult accuracy;         ///< input (non-hole faces) vs remesh; zeros if metrics == false
   double seconds_domain = 0.0;    ///< grid + D → S
   double seconds_locator = 0.0;   ///< spatial structure
