@@ -44,9 +44,10 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
   r.seconds_sampling = r.samples.seconds_sampling;
 
   // Hole faces shrink on the sphere (their energy is down-weighted) and may fall between samples;
-  // the remesh would then bridge the hole with triangles far from the surface. Every grid cell
-  // containing the spherical centroid of a hole face gets its corners (and their duplicates)
-  // invalidated, so the hole stays open in the remesh.
+  // the remesh would then bridge the hole with triangles far from the surface. A grid cell that
+  // contains the spherical centroid of a hole face but has only valid corners gets its corners
+  // (and their duplicates) invalidated, so the hole stays open in the remesh. Decisions use the
+  // sampled validity only, so they do not depend on the face order.
   if (options.open_hole_cells && !mesh.hole_faces.empty()) {
     const DomainGrid& g = r.grid;
     const bool wraps = g.type == DomainType::Tetrahedron;
@@ -60,12 +61,18 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
       const GridCoord gc = domain_to_grid(g, map.to_domain(c.normalized()));
       const int i = std::clamp(static_cast<int>(std::floor(gc.x)), 0, std::max(cells_x - 1, 0));
       const int j = std::clamp(static_cast<int>(std::floor(gc.y)), 0, std::max(cells_y - 1, 0));
-      for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di) {
-          const int ii = wraps ? (i + di) % g.width : std::min(i + di, g.width - 1);
-          const int jj = std::min(j + dj, g.height - 1);
-          bad[g.unique_id[g.index(gc.chart, ii, jj)]] = 1;
-        }
+      Index corner[4];
+      bool all_valid = true;
+      for (int k = 0; k < 4; ++k) {
+        const int ii = wraps ? (i + k % 2) % g.width : std::min(i + k % 2, g.width - 1);
+        const int jj = std::min(j + k / 2, g.height - 1);
+        corner[k] = g.index(gc.chart, ii, jj);
+        all_valid = all_valid && r.samples.valid[corner[k]];
+      }
+      // A cell with an invalid corner already drops its triangles; only cells that would bridge
+      // the hole (all corners on real faces) are opened, so the real surface keeps its samples.
+      if (all_valid)
+        for (Index k : corner) bad[g.unique_id[k]] = 1;
     }
     for (Index k = 0; k < g.n_samples(); ++k)
       if (bad[g.unique_id[k]] && r.samples.valid[k]) {

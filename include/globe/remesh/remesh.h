@@ -60,8 +60,9 @@ struct RemeshOptions {
   /// D → S map (remesh_param_options). remesh_geometry_image itself ignores it.
   bool modulate_metric = false;
   /// Inputs with hole faces: also invalidate the corner samples of every grid cell that contains
-  /// the spherical centroid of a hole face. Down-weighted hole faces shrink on the sphere and can
-  /// fall between samples; without this the remesh bridges such holes with long triangles.
+  /// the spherical centroid of a hole face while all its corners are on real faces.
+  /// Down-weighted hole faces shrink on the sphere and can fall between samples; without this the
+  /// remesh bridges such holes with long triangles.
   bool open_hole_cells = true;
 };
 
