@@ -3,9 +3,10 @@
 //
 // Measured state (docs/robustness.md): scaling by a power of two is bit-exact (no absolute
 // epsilon anywhere in PM + parametrization); arbitrary scales and translations change the
-// efficiency by 1e-3..1e-2 because the coarse-to-fine optimizer is chaotic in ulp-level input
-// perturbations (a 1e-12 jitter changes the knight's by 1.9e-2), and a translation by 1e6 breaks it
-// (0.031 instead of 0.272). Those are kept below as DISABLED_ tests until src/sphere is fixed.
+// efficiency by 1e-4..1e-2 because the coarse-to-fine optimizer amplifies ulp-level input
+// perturbations into slightly different local minima. The translation by 1e6 that broke session
+// 1's optimizer (0.031 instead of 0.272) is now tested; the strict 1e-6 requirement stays
+// DISABLED_ until src/sphere converges to a path-independent minimum.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -82,16 +83,16 @@ TEST(ScaleInvariance, EllipsoidAgreesWithin1e2) {
   expect_close(ellipsoid(), 1e-2);
 }
 
-// Reproducer: knight translated by (1e6, 1e6, 1e6) gives efficiency 0.031 instead of 0.272 at
-// effort 0 (the same rounded input recentred gives 0.294): the sphere stage loses precision on
-// uncentred coordinates. Fails today.
-TEST(ScaleInvariance, DISABLED_KnightTranslatedBy1e6AgreesWithin5e2) {
+// Knight translated by (1e6, 1e6, 1e6): 0.031 instead of 0.272 with session 1's optimizer; since
+// the session-2 rewrite 0.3096 vs 0.3052 at effort 0 (docs/robustness.md).
+TEST(ScaleInvariance, KnightTranslatedBy1e6AgreesWithin5e2) {
   GLOBE_REQUIRE_SHARED_MODELS();
   const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
   EXPECT_NEAR(efficiency(transformed(knight, 1.0, Vec3(1e6, 1e6, 1e6))), efficiency(knight), 5e-2);
 }
 
-// Issue 6's requirement; fails today (see the header comment and docs/robustness.md).
+// Issue 6's requirement; fails today (spread 4e-3 at effort 0, 8e-4 at effort 2, 4e-5 at effort 5;
+// see docs/robustness.md).
 TEST(ScaleInvariance, DISABLED_KnightAgreesTo1e6) {
   GLOBE_REQUIRE_SHARED_MODELS();
   expect_close(read_mesh(test::shared_models_dir() / "knight.obj"), 1e-6);
