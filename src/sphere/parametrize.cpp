@@ -164,7 +164,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
 
   SphereParamResult r;
   const int visit_iterations = options.newton_iterations > 0 ? options.newton_iterations : 1;
-  const Mat3* metric_data = nullptr;
+  const FaceMetric* metric_data = nullptr;
   auto optimize_one = [&](Index v) {
     relaxer.gather(v, ref.vertex_faces(v), ref.faces(), pos.data(), sph.data(), weight.data(),
                    metric_data);
@@ -178,13 +178,14 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   std::vector<Index> heal_seeds;
   // The metric of each face is evaluated at its spherical centroid: refreshed for all faces at
   // every global relaxation, appended for the two new faces of each vsplit.
-  std::vector<Mat3> face_metric;
+  std::vector<FaceMetric> face_metric;
   auto update_metric = [&](Index first_face) {
     if (!options.sphere_metric) return;
     face_metric.resize(ref.n_faces());
     for (Index f = first_face; f < ref.n_faces(); ++f) {
       const Face& t = ref.faces()[f];
-      face_metric[f] = options.sphere_metric((sph[t[0]] + sph[t[1]] + sph[t[2]]).normalized());
+      const Vec3 at = (sph[t[0]] + sph[t[1]] + sph[t[2]]).normalized();
+      face_metric[f] = {options.sphere_metric(at), at};
     }
     metric_data = face_metric.data();
     prob.face_metric = metric_data;

@@ -49,7 +49,7 @@ inline double det3(const Vec3& a, const Vec3& b, const Vec3& c) {
 // and the mesh sub-triangle of its preimages. σ1, σ2 are the singular values of J_φ (sphere plane
 // to mesh); S = σ1² + σ2² by the cotangent formula, σ1σ2 = A_M / A_S.
 void evaluate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVertex& v2,
-                    const MeshTriangle& m, const StretchOptions& o, const Mat3* metric,
+                    const MeshTriangle& m, const StretchOptions& o, const FaceMetric* metric,
                     Accumulator& acc) {
   const Vec3 e01 = v1.q - v0.q;
   const Vec3 e02 = v2.q - v0.q;
@@ -77,8 +77,19 @@ void evaluate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVer
     // B = QᵀTQ and Gm the mesh edges' Gram matrix, tr(J T Jᵀ) = tr(Gm Gs⁻¹ B Gs⁻¹) and the
     // singular values' product of J T^½ is (A_M / A_S) · sqrt(det B / det Gs).
     const double g11 = e01.squaredNorm(), g12 = e01.dot(e02), g22 = e02.squaredNorm();
-    const Vec3 te1 = *metric * e01, te2 = *metric * e02;
-    const double b11 = e01.dot(te1), b12 = e01.dot(te2), b22 = e02.dot(te2);
+    // Rotate the chords from the piece's plane (normal np) into the tangent plane at the
+    // metric's evaluation point a (Rodrigues, the rotation taking np to a): T is defined there.
+    const Vec3 cr = e01.cross(e02);
+    const Vec3 np = cr / std::sqrt(four_as2);
+    const Vec3& a = metric->at;
+    const Vec3 w = np.cross(a);
+    const double c = np.dot(a);
+    auto rotate = [&](const Vec3& v) -> Vec3 {
+      return c > -0.999 ? Vec3(c * v + w.cross(v) + (w.dot(v) / (1.0 + c)) * w) : v;
+    };
+    const Vec3 r1 = rotate(e01), r2 = rotate(e02);
+    const Vec3 te1 = metric->tensor * r1, te2 = metric->tensor * r2;
+    const double b11 = r1.dot(te1), b12 = r1.dot(te2), b22 = r2.dot(te2);
     // K = adj(Gs) B adj(Gs) / det(Gs)², adj(Gs) = [[g22, -g12], [-g12, g11]].
     const double a11 = g22 * b11 - g12 * b12, a12 = g22 * b12 - g12 * b22;
     const double a21 = -g12 * b11 + g11 * b12, a22 = -g12 * b12 + g11 * b22;
@@ -129,7 +140,7 @@ PieceVertex midpoint(const PieceVertex& a, const PieceVertex& b, const Vec3& n) 
 // detail::FaceStretchPlan); otherwise adaptively. *deepest records the deepest level used.
 void integrate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVertex& v2,
                      const Vec3& n, const MeshTriangle& m, const StretchOptions& o,
-                     const Mat3* metric, int level, int forced_depth, int* deepest,
+                     const FaceMetric* metric, int level, int forced_depth, int* deepest,
                      Accumulator& acc) {
   bool leaf;
   if (forced_depth >= 0) {
@@ -159,7 +170,7 @@ namespace {
 
 FaceStretch face_stretch_impl(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
                               const Vec3& b, const Vec3& c, const StretchOptions& options,
-                              const Mat3* metric, const detail::FaceStretchPlan* plan_in,
+                              const FaceMetric* metric, const detail::FaceStretchPlan* plan_in,
                               detail::FaceStretchPlan* plan_out) {
   MeshTriangle m;
   m.l01 = (p1 - p0).squaredNorm();
@@ -228,7 +239,7 @@ FaceStretch face_stretch_impl(const Vec3& p0, const Vec3& p1, const Vec3& p2, co
 
 FaceStretch face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
                          const Vec3& b, const Vec3& c, const StretchOptions& options,
-                         const Mat3* metric) {
+                         const FaceMetric* metric) {
   return face_stretch_impl(p0, p1, p2, a, b, c, options, metric, nullptr, nullptr);
 }
 
@@ -236,13 +247,13 @@ namespace detail {
 
 FaceStretch face_stretch_planned(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
                                  const Vec3& b, const Vec3& c, const StretchOptions& options,
-                                 const Mat3* metric, const FaceStretchPlan& plan) {
+                                 const FaceMetric* metric, const FaceStretchPlan& plan) {
   return face_stretch_impl(p0, p1, p2, a, b, c, options, metric, &plan, nullptr);
 }
 
 FaceStretchPlan plan_face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
                                   const Vec3& b, const Vec3& c, const StretchOptions& options,
-                                  const Mat3* metric) {
+                                  const FaceMetric* metric) {
   FaceStretchPlan plan;
   face_stretch_impl(p0, p1, p2, a, b, c, options, metric, nullptr, &plan);
   return plan;

@@ -97,6 +97,31 @@ TEST(Parametrize, LevelsAboveNewtonCapRelaxVertices) {
   EXPECT_GT(capped.stretch_efficiency, newton.stretch_efficiency - 0.05);
 }
 
+// sphere_metric = the tangent projector I − s sᵀ is the plain metric: same quality as no metric
+// (a different path — full-difference Hessians — so not bit-identical). Before the chords were
+// rotated into the metric's tangent plane this gave the cow 0.23 instead of 0.43. A metric that
+// doubles the tangent plane scales the energy's plain part by 2 and gives a similar map too.
+TEST(Parametrize, TangentIdentityMetricMatchesPlain) {
+  Mesh m = shapes::icosphere(4);
+  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y() + 0.3 * p.x() * p.x(), 0.7 * p.z());
+  const SphereParamResult plain = parametrize_sphere(m, {.effort = 0});
+  SphereParamOptions o{.effort = 0};
+  o.sphere_metric = [](const Vec3& s) -> Mat3 { return Mat3::Identity() - s * s.transpose(); };
+  const SphereParamResult tangent = parametrize_sphere(m, o);
+  expect_embedding(m, tangent);
+  EXPECT_NEAR(tangent.stretch_efficiency, plain.stretch_efficiency, 0.01);
+}
+
+TEST(Parametrize, CowTangentIdentityMetricMatchesPlain) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  const Mesh m = read_mesh(test::shared_models_dir() / "cow.obj");
+  SphereParamOptions o;
+  o.sphere_metric = [](const Vec3& s) -> Mat3 { return Mat3::Identity() - s * s.transpose(); };
+  const SphereParamResult r = parametrize_sphere(m, o);
+  expect_embedding(m, r);
+  EXPECT_GT(r.stretch_efficiency, 0.42);  // plain: 0.4355
+}
+
 TEST(Parametrize, DeterministicAcrossThreadCounts) {
   Mesh m = shapes::icosphere(4);  // 5120 faces: large enough for the parallel face loops
   for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y() + 0.3 * p.x() * p.x(), p.z());

@@ -48,6 +48,13 @@ struct StretchOptions {
   bool per_face = false;
 };
 
+/// A metric on the sphere sampled for one face (SphereParamOptions::sphere_metric): `tensor` is
+/// T(at), symmetric, acting on the tangent plane at the unit vector `at`.
+struct FaceMetric {
+  Mat3 tensor = Mat3::Identity();
+  Vec3 at = Vec3::UnitZ();
+};
+
 /// Stretch of one mesh triangle under the spherical map, in the scale where A_M = 4π.
 struct FaceStretch {
   double energy = 0.0;        ///< ∫ L²(x)² dA (+ regularizer) over the face; +inf if degenerate
@@ -61,12 +68,14 @@ struct FaceStretch {
 /// the spherical triangle (a, b, c) (unit vectors). The orientation is not checked here; a
 /// degenerate spherical or mesh piece gives energy = +inf.
 ///
-/// `metric` (optional, SphereToSurface only): a symmetric tensor T on the sphere's tangent plane
-/// (3×3, T s = 0) that replaces ‖J‖² by tr(J T Jᵀ) in the energy density, J the Jacobian of
-/// S → M; see SphereParamOptions::sphere_metric. Null = identity.
+/// `metric` (optional, SphereToSurface only): a symmetric tensor T on the tangent plane at
+/// metric->at that replaces ‖J‖² by tr(J T Jᵀ) in the energy density, J the Jacobian of S → M
+/// (SphereParamOptions::sphere_metric). Each integration piece's chords are rotated from the
+/// piece's plane into that tangent plane before T is applied, so only T's tangent part matters
+/// and T = I − at atᵀ gives exactly the plain energy. Null = identity.
 FaceStretch face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
                          const Vec3& b, const Vec3& c, const StretchOptions& options = {},
-                         const Mat3* metric = nullptr);
+                         const FaceMetric* metric = nullptr);
 
 /// Area of the spherical triangle (a, b, c) of unit vectors (signed: negative if clockwise seen
 /// from outside), by the formula of Van Oosterom & Strackee.

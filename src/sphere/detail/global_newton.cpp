@@ -117,7 +117,7 @@ Pattern build_pattern(const std::vector<Face>& faces, Index nf, const std::vecto
 // Gradient and Hessian of one face's energy in the tangent coordinates x (q_i = normalize(s_i +
 // x_2i u_i + x_2i+1 w_i)) by central differences of the energy itself: 28 evaluations.
 bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
-                           double weight, const StretchOptions& stretch, const Mat3* metric,
+                           double weight, const StretchOptions& stretch, const FaceMetric* metric,
                            Vec6& g, Mat6& H) {
   const double c2 = std::min(
       {(s[1] - s[0]).squaredNorm(), (s[2] - s[1]).squaredNorm(), (s[0] - s[2]).squaredNorm()});

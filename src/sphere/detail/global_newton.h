@@ -24,8 +24,8 @@ struct GlobalNewtonProblem {
   const Vec3* positions = nullptr;  // scaled mesh positions
   Vec3* sphere = nullptr;           // in/out
   const double* face_weight = nullptr;
-  const std::uint8_t* fixed = nullptr;  // may be null
-  const Mat3* face_metric = nullptr;    // may be null: per-face inverse metric (stretch.h)
+  const std::uint8_t* fixed = nullptr;      // may be null
+  const FaceMetric* face_metric = nullptr;  // may be null: per-face inverse metric (stretch.h)
 };
 
 struct GlobalNewtonOptions {

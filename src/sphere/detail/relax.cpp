@@ -15,7 +15,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void VertexRelaxer::gather(Index v, std::span<const Index> vf, const std::vector<Face>& faces,
                            const Vec3* positions, const Vec3* sphere, const double* face_weight,
-                           const Mat3* face_metric) {
+                           const FaceMetric* face_metric) {
   star_.clear();
   for (Index f : vf) {
     const Face& t = faces[f];

@@ -19,7 +19,7 @@ struct StarFace {
   Vec3 pv, pb, pc;  // mesh positions (scaled to A_M = 4π): the vertex, then the other two CCW
   Vec3 sb, sc;      // sphere points of the other two corners
   double weight;
-  const Mat3* metric;  // null = identity (SphereParamOptions::sphere_metric)
+  const FaceMetric* metric;  // null = identity (SphereParamOptions::sphere_metric)
 };
 
 /// Reusable per-thread scratch for optimizing one vertex.
@@ -33,7 +33,7 @@ class VertexRelaxer {
   /// `face_metric` (may be null) must outlive the use of the gathered star.
   void gather(Index v, std::span<const Index> vf, const std::vector<Face>& faces,
               const Vec3* positions, const Vec3* sphere, const double* face_weight,
-              const Mat3* face_metric = nullptr);
+              const FaceMetric* face_metric = nullptr);
 
   /// Energy of the gathered star with the vertex at p (+inf if degenerate).
   double energy(const Vec3& p) const;
@@ -77,8 +77,8 @@ struct RelaxProblem {
   const Vec3* positions = nullptr;                            // scaled mesh positions
   Vec3* sphere = nullptr;                                     // in/out
   const double* face_weight = nullptr;
-  const Mat3* face_metric = nullptr;    // may be null
-  const std::uint8_t* fixed = nullptr;  // may be null
+  const FaceMetric* face_metric = nullptr;  // may be null
+  const std::uint8_t* fixed = nullptr;      // may be null
   Index n_vertices = 0;
 };
 

@@ -18,10 +18,10 @@ struct FaceStretchPlan {
 
 FaceStretchPlan plan_face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
                                   const Vec3& b, const Vec3& c, const StretchOptions& options,
-                                  const Mat3* metric = nullptr);
+                                  const FaceMetric* metric = nullptr);
 
 FaceStretch face_stretch_planned(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
                                  const Vec3& b, const Vec3& c, const StretchOptions& options,
-                                 const Mat3* metric, const FaceStretchPlan& plan);
+                                 const FaceMetric* metric, const FaceStretchPlan& plan);
 
 }  // namespace globe::detail
