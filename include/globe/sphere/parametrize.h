@@ -45,14 +45,12 @@ struct SphereParamOptions {
   /// Rotate the result into the canonical orientation (see canonical_rotation()).
   bool canonical_orientation = true;
   /// Beyond the paper (§7): optional anisotropic metric on the sphere. metric(s) returns T(s),
-  /// a symmetric positive-definite 3x3 matrix whose restriction to the tangent plane at s is the
-  /// metric; the optimized S→M energy density becomes ½ tr(J T Jᵀ) instead of ½‖J‖² (J the
-  /// Jacobian of S → M). With T = K Kᵀ, K the Jacobian of a domain map D → S, this minimizes the
-  /// stretch of D → M. T is evaluated once per face (at its spherical centroid) and applied to the
-  /// chords of its integration pieces, which are not exactly tangent there: give T a normal part
-  /// (T + μ s sᵀ, μ ≈ the tangent eigenvalues, as DomainMetricField's fill_normal does); a
-  /// purely tangent T (T s = 0) under-weights large coarse faces (cow: 0.23 instead of 0.43).
-  /// Empty = identity (the paper's metric). The reported efficiency is always the plain S → M one.
+  /// a symmetric 3x3 matrix whose restriction to the tangent plane at s is the metric (the normal
+  /// part is ignored); the optimized S→M energy density becomes ½ tr(J T Jᵀ) instead of ½‖J‖²
+  /// (J the Jacobian of S → M). With T = K Kᵀ, K the Jacobian of a domain map D → S, this
+  /// minimizes the stretch of D → M. T is evaluated once per face, at its spherical centroid
+  /// (FaceMetric in stretch.h). Empty = identity (the paper's metric). The reported efficiency
+  /// is always the plain S → M one.
   std::function<Mat3(const Vec3&)> sphere_metric = {};
 
   // Advanced overrides of the effort schedule (0 or -1 = take the value from `effort`).
