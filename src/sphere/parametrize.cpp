@@ -35,7 +35,7 @@ Schedule schedule_for(int effort) {
     case 1:
       return {1, 4.0, 30, 1e-3, 10, 3e-4, 1.0, 0.3};
     case 2:
-      return {1, 4.0, 30, 1e-3, 30, 1e-4, 1.0, 0.3};
+      return {1, 4.0, 30, 1e-3, 30, 2e-4, 1.0, 0.3};
     case 3:
       return {1, 2.0, 30, 3e-4, 60, 3e-5, 1.0, 0.2};
     case 4:

@@ -27,7 +27,7 @@ struct SphereParamOptions {
   /// relative energy decrease falls below the tolerance) per relaxation / final one:
   ///  0: 0 passes, ×4, 20 @ 1e-3 / 3 @ 1e-3, integration pieces ≤ 0.3
   ///  1: 1 pass, ×4, 30 @ 1e-3 / 10 @ 3e-4, ≤ 0.3
-  ///  2 (default): 1 pass, ×4, 30 @ 1e-3 / 30 @ 1e-4, ≤ 0.3
+  ///  2 (default): 1 pass, ×4, 30 @ 1e-3 / 30 @ 2e-4, ≤ 0.3
   ///  3: 1 pass, ×2, 30 @ 3e-4 / 60 @ 3e-5, ≤ 0.2
   ///  4: 2 passes, ×2, 40 @ 1e-4 / 100 @ 1e-5, ≤ 0.15
   ///  5: 2 passes, ×2, 60 @ 1e-5 / 200 @ 1e-6 + a final one-vertex priority-queue pass, ≤ 0.1

@@ -75,42 +75,77 @@ struct Pattern {
 
 Pattern build_pattern(const std::vector<Face>& faces, Index nf, const std::vector<int>& var,
                       int n_unknowns) {
-  Pattern p;
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(static_cast<std::size_t>(nf) * 36 + n_unknowns);
+  // Built directly in compressed-column form (no triplets: at 70k faces those were 40 MB of
+  // first-touch pages and 40 % of the run's page faults). Column pair (2k, 2k+1) of free
+  // vertex v holds rows 2u, 2u+1 for u in v's closed neighbourhood, sorted.
+  const Index nv = static_cast<Index>(var.size());
+  std::vector<int> start(static_cast<std::size_t>(nv) + 1, 0);
   for (Index f = 0; f < nf; ++f)
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) {
-        const int va = var[faces[f][a]], vb = var[faces[f][b]];
-        if (va < 0 || vb < 0) continue;
-        for (int i = 0; i < 2; ++i)
-          for (int j = 0; j < 2; ++j) trip.emplace_back(2 * va + i, 2 * vb + j, 1.0);
-      }
-  for (int i = 0; i < n_unknowns; ++i) trip.emplace_back(i, i, 1.0);
-  p.matrix.resize(n_unknowns, n_unknowns);
-  p.matrix.setFromTriplets(trip.begin(), trip.end());
-  p.matrix.makeCompressed();
-  auto find = [&](int row, int col) {
-    const int* outer = p.matrix.outerIndexPtr();
-    const int* inner = p.matrix.innerIndexPtr();
-    const int* lo = inner + outer[col];
-    const int* hi = inner + outer[col + 1];
-    const int* it = std::lower_bound(lo, hi, row);
-    return static_cast<int>(it - inner);
+    for (Index c : faces[f]) start[c + 1] += 3;
+  for (Index v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<int> nbr(static_cast<std::size_t>(start[nv]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (Index f = 0; f < nf; ++f)
+    for (Index c : faces[f])
+      for (Index u : faces[f]) nbr[fill[c]++] = u;
+  std::vector<int> count(nv, 0);  // unique free neighbours (incl. v) after compaction
+  for (Index v = 0; v < nv; ++v) {
+    int* lo = nbr.data() + start[v];
+    int* hi = nbr.data() + start[v + 1];
+    std::sort(lo, hi);
+    hi = std::unique(lo, hi);
+    hi = std::remove_if(lo, hi, [&](int u) { return var[u] < 0; });
+    count[v] = static_cast<int>(hi - lo);
+  }
+  auto position = [&](Index v, Index u) {  // index of u in v's sorted neighbour list
+    const int* lo = nbr.data() + start[v];
+    return static_cast<int>(std::lower_bound(lo, lo + count[v], u) - lo);
   };
-  p.slot.assign(static_cast<std::size_t>(nf) * 36, -1);
-  for (Index f = 0; f < nf; ++f)
+  Pattern p;
+  std::int64_t nnz = 0;
+  for (Index v = 0; v < nv; ++v)
+    if (var[v] >= 0) nnz += 4 * static_cast<std::int64_t>(count[v]);
+  p.matrix.resize(n_unknowns, n_unknowns);
+  p.matrix.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+  int* outer = p.matrix.outerIndexPtr();
+  int* inner = p.matrix.innerIndexPtr();
+  double* values = p.matrix.valuePtr();
+  int at = 0;
+  for (Index v = 0; v < nv; ++v) {
+    const int k = var[v];
+    if (k < 0) continue;
+    for (int j = 0; j < 2; ++j) {
+      outer[2 * k + j] = at;
+      for (int q = 0; q < count[v]; ++q) {
+        const int ku = var[nbr[start[v] + q]];
+        inner[at] = 2 * ku;
+        values[at++] = 0.0;
+        inner[at] = 2 * ku + 1;
+        values[at++] = 0.0;
+      }
+    }
+  }
+  outer[n_unknowns] = at;
+  p.slot.resize(static_cast<std::size_t>(nf) * 36);
+  for (Index f = 0; f < nf; ++f) {
+    int* slot = &p.slot[static_cast<std::size_t>(f) * 36];
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) {
-        const int va = var[faces[f][a]], vb = var[faces[f][b]];
-        if (va < 0 || vb < 0) continue;
+        const Index ua = faces[f][a], ub = faces[f][b];
+        const int va = var[ua], vb = var[ub];
+        const int pos = va >= 0 && vb >= 0 ? position(ub, ua) : -1;
         for (int i = 0; i < 2; ++i)
           for (int j = 0; j < 2; ++j)
-            p.slot[static_cast<std::size_t>(f) * 36 + (2 * a + i) * 6 + 2 * b + j] =
-                find(2 * va + i, 2 * vb + j);
+            slot[(2 * a + i) * 6 + 2 * b + j] = pos < 0 ? -1 : outer[2 * vb + j] + 2 * pos + i;
       }
+  }
   p.diagonal_slot.resize(n_unknowns);
-  for (int i = 0; i < n_unknowns; ++i) p.diagonal_slot[i] = find(i, i);
+  for (Index v = 0; v < nv; ++v) {
+    const int k = var[v];
+    if (k < 0) continue;
+    const int pos = position(v, v);
+    for (int i = 0; i < 2; ++i) p.diagonal_slot[2 * k + i] = outer[2 * k + i] + 2 * pos + i;
+  }
   return p;
 }
 
@@ -271,6 +306,15 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
   Pattern pattern = build_pattern(faces, nf, var, n_unknowns);
   SpMat& H = pattern.matrix;
   Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> cholesky;
+  // Coarser supernode amalgamation than CHOLMOD's default (nrelax 4/16/48, zrelax 0.8/0.1/0.05):
+  // a little more fill, larger dense blocks. Measured on the bunny's final-level system (70k
+  // unknowns): 0.34 -> 0.28 s per factorization; igea's (270k): 1.44 -> 1.31 s.
+  cholesky.cholmod().nrelax[0] = 16;
+  cholesky.cholmod().nrelax[1] = 64;
+  cholesky.cholmod().nrelax[2] = 128;
+  cholesky.cholmod().zrelax[0] = 0.9;
+  cholesky.cholmod().zrelax[1] = 0.3;
+  cholesky.cholmod().zrelax[2] = 0.15;
   bool analyzed = false;
   double ecur = total(pr.sphere);
   st.energy_before = st.energy_after = ecur;
