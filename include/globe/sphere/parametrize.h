@@ -4,8 +4,10 @@
 //   base tetrahedron → regular tetrahedron on S
 //   for each vsplit: place the new vertex strictly inside the kernel of its ring's spherical
 //     polygon, then optimize it and its ring (optimize.h: every move stays in the 1-ring kernel);
-//     each time #V grew by `global_growth`, relax all vertices by a priority queue on change
-//   relax all vertices to the final threshold; rotate to the canonical orientation
+//     each time #V grew by `global_growth` (and at the end): heal the worst spots with one-vertex
+//     moves, then projected-Newton steps on all vertices until the energy stops decreasing (new,
+//     not in the paper; docs/sphere.md)
+//   rotate to the canonical orientation
 //
 // Invariant: the map is an embedding after every step (det[a, b, c] > 0 for every face).
 #pragma once
