@@ -315,10 +315,17 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
   cholesky.cholmod().zrelax[0] = 0.9;
   cholesky.cholmod().zrelax[1] = 0.3;
   cholesky.cholmod().zrelax[2] = 0.15;
-  bool analyzed = false;
   double ecur = total(pr.sphere);
   st.energy_before = st.energy_after = ecur;
   if (!std::isfinite(ecur)) return st;
+  // OpenBLAS stays pinned to one thread for the whole call (its only BLAS use is CHOLMOD), and
+  // the pattern is fixed, so one symbolic analysis serves every step.
+  const ScopedSerialBlas serial;
+  {
+    Stopwatch analyze_watch;
+    cholesky.analyzePattern(H);
+    st.seconds_solve += analyze_watch.seconds();
+  }
 
   for (int it = 0; it < options.max_iterations; ++it) {
     Stopwatch hessian_watch;
@@ -373,16 +380,9 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     st.seconds_hessian += hessian_watch.seconds();
 
     Stopwatch solve_watch;
-    {
-      ScopedSerialBlas serial;
-      if (!analyzed) {
-        cholesky.analyzePattern(H);  // the pattern is fixed for the whole call
-        analyzed = true;
-      }
-      cholesky.factorize(H);
-      if (cholesky.info() != Eigen::Success) break;
-      D = -cholesky.solve(G);
-    }
+    cholesky.factorize(H);
+    if (cholesky.info() != Eigen::Success) break;
+    D = -cholesky.solve(G);
     st.seconds_solve += solve_watch.seconds();
     if (!D.allFinite()) break;
     const double slope = G.dot(D);
