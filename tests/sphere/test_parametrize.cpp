@@ -33,6 +33,13 @@ void expect_embedding(const Mesh& m, const SphereParamResult& r) {
   EXPECT_NEAR(r.stretch_efficiency, s.stretch_efficiency, 1e-12);
 }
 
+// icosphere(4) stretched to a 2 : 1 : 0.7 ellipsoid (5120 faces, several levels).
+Mesh ellipsoid_5k() {
+  Mesh m = shapes::icosphere(4);
+  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y(), 0.7 * p.z());
+  return m;
+}
+
 TEST(Parametrize, PlatonicSolidsAndSpheres) {
   for (const Mesh& m :
        {shapes::tetrahedron(), shapes::octahedron(), shapes::cube(), shapes::icosahedron(),
@@ -62,8 +69,7 @@ TEST(Parametrize, ElongatedShapeKeepsEmbedding) {
 // energy; the last level's energy is within a few per mille of the measured plain energy
 // (it adds the regularizer and integrates more coarsely).
 TEST(Parametrize, LevelsAreRecordedAndDescend) {
-  Mesh m = shapes::icosphere(4);
-  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y(), 0.7 * p.z());
+  const Mesh m = ellipsoid_5k();
   const SphereParamResult r = parametrize_sphere(m, {.effort = 0});
   expect_embedding(m, r);
   ASSERT_GE(r.levels.size(), 3u);
@@ -86,8 +92,7 @@ TEST(Parametrize, LevelsAreRecordedAndDescend) {
 // Above newton_max_vertices a level relaxes one vertex at a time instead (the large-mesh
 // path): still an embedding, close in quality on a smooth shape.
 TEST(Parametrize, LevelsAboveNewtonCapRelaxVertices) {
-  Mesh m = shapes::icosphere(4);
-  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y(), 0.7 * p.z());
+  const Mesh m = ellipsoid_5k();
   SphereParamOptions o{.effort = 0};
   const SphereParamResult newton = parametrize_sphere(m, o);
   o.newton_max_vertices = 300;
