@@ -189,6 +189,10 @@ Mesh parse_obj(std::string_view bytes, const std::string& name, const ReadOption
                             std::int64_t& conflicts) {
             if (value < 0) return;
             auto v = static_cast<std::size_t>(poly[k]);
+            // A vertex defined later takes at least 7 more bytes ("v 0 0 0"), so a forward
+            // reference beyond that can never resolve (the range check at the end rejects the
+            // file); it must not size the per-vertex table (1e9 would allocate 4 GB).
+            if (v >= mesh.positions.size() + in.remaining() / 7 + 1) return;
             if (per_vertex.size() <= v)
               per_vertex.resize(std::max(v + 1, mesh.positions.size()), -1);
             if (per_vertex[v] < 0)

@@ -200,6 +200,11 @@ TEST(MeshIo, ErrorMessagesNameFileLineAndReason) {
   std::string cube8 = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n";
   EXPECT_EQ(read_error("c.obj", cube8 + "f 1 2 3\nf 1 9 2\n"),
             "c.obj:10: face index 9 out of range (8 vertices)");
+  // A forward reference with texture/normal indices (the fuzzer's 4 GB allocation).
+  EXPECT_EQ(read_error("c.obj",
+                       "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n"
+                       "f 1/1/1 2/1/1 2000000000/1/1\n"),
+            "c.obj:6: face index 2000000000 out of range (3 vertices)");
   EXPECT_EQ(read_error("c.obj", cube8 + "f 1 -20 2\n"),
             "c.obj:9: face index -20 out of range (8 vertices defined so far)");
   EXPECT_EQ(read_error("c.obj", cube8 + "f 1 0 2\n"),

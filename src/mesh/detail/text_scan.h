@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -27,6 +28,8 @@ class TextCursor {
       : p_(text.data()), end_(text.data() + text.size()), name_(name) {}
 
   bool at_end() const { return p_ >= end_; }
+  /// Bytes not yet consumed.
+  std::size_t remaining() const { return p_ < end_ ? static_cast<std::size_t>(end_ - p_) : 0; }
   std::int64_t line() const { return line_; }
   const std::string& name() const { return name_; }
 
