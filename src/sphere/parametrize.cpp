@@ -119,6 +119,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   if (options.local_rounds >= 0) sch.local_rounds = options.local_rounds;
   if (options.level_newton_iterations >= 0) sch.level_newton = options.level_newton_iterations;
   if (options.final_newton_iterations >= 0) sch.final_newton = options.final_newton_iterations;
+  if (options.final_tolerance > 0.0) sch.final_tolerance = options.final_tolerance;
   StretchOptions stretch = options.stretch;
   // The optimization integrates more coarsely than the final measurement (which uses
   // options.stretch as given): the difference is a few per mille on large pieces only.

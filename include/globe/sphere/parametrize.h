@@ -70,6 +70,8 @@ struct SphereParamOptions {
   int level_newton_iterations = -1;
   /// ... in the final relaxation.
   int final_newton_iterations = -1;
+  /// ... and its stopping tolerance on the relative energy decrease per step (0 = effort's).
+  double final_tolerance = 0.0;
   /// Levels with more vertices than this replace the all-vertex Newton steps by a one-vertex
   /// priority-queue relaxation (up to 4 visits per vertex): the sparse Cholesky grows like
   /// n^1.5 and dominates beyond ~200k vertices, while coarse-to-fine has already fixed the
