@@ -91,6 +91,19 @@ TEST(ScaleInvariance, KnightTranslatedBy1e6AgreesWithin5e2) {
   EXPECT_NEAR(efficiency(transformed(knight, 1.0, Vec3(1e6, 1e6, 1e6))), efficiency(knight), 5e-2);
 }
 
+// Cow scaled by 1e6 at the default effort: the final level used to stop after 7 steps, on a
+// step backtracked to t = 1/8 whose gain was below the tolerance while the Newton decrement was
+// still 1.4 %, giving 0.411 instead of 0.436. Since the stopping rule ignores short steps, 0.4346.
+TEST(ScaleInvariance, CowScaledBy1e6ConvergesLikeTheOriginal) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  const Mesh cow = read_mesh(test::shared_models_dir() / "cow.obj");
+  SphereParamOptions o;
+  o.threads = 1;
+  const double reference = parametrize_sphere(cow, o).stretch_efficiency;
+  EXPECT_NEAR(parametrize_sphere(transformed(cow, 1e6, Vec3::Zero()), o).stretch_efficiency,
+              reference, 3e-3);
+}
+
 // Issue 6's requirement; fails today (spread 4e-3 at effort 0, 8e-4 at effort 2, 4e-5 at effort 5;
 // see docs/robustness.md).
 TEST(ScaleInvariance, DISABLED_KnightAgreesTo1e6) {

@@ -432,7 +432,15 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
       break;
     }
     st.seconds_line_search += ls_watch.seconds();
-    if (!accepted || rel < options.relative_tolerance) break;
+    // Converged when a full step gains little, or when even the full step's predicted gain
+    // (the Newton decrement -g·d, relative) is small. A backtracked step that gains little is
+    // not convergence: it hit a nearly flipping triangle, and the next step, from a new
+    // linearization, usually goes on (measured: cow x 1e6 stopped at a decrement of 1.4 % and
+    // efficiency 0.411 instead of 0.436).
+    if (!accepted) break;
+    if (rel < options.relative_tolerance &&
+        (t == 1.0 || -slope < options.relative_tolerance * ecur))
+      break;
   }
   st.energy_after = ecur;
   return st;

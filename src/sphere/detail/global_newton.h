@@ -49,8 +49,10 @@ struct GlobalNewtonStats {
   double seconds_line_search = 0.0;
 };
 
-/// Up to `max_iterations` steps; stops when an accepted step lowers the energy by less than
-/// `relative_tolerance` or no step is accepted. Results do not depend on `threads`.
+/// Up to `max_iterations` steps; stops when no step is accepted, or when an accepted step lowers
+/// the energy by less than `relative_tolerance` and was either a full step or had a relative
+/// Newton decrement below it (a short, backtracked step is not convergence). Results do not depend
+/// on `threads`.
 GlobalNewtonStats global_newton(const GlobalNewtonProblem& problem, const StretchOptions& stretch,
                                 const GlobalNewtonOptions& options);
 
