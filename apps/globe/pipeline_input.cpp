@@ -9,7 +9,9 @@ void add_pipeline_flags(CLI::App* sub, PipelineFlags& flags) {
                 "Repair degenerate faces (collapse zero-length edges, flip caps) instead of "
                 "rejecting them");
   sub->add_option("--hole-weight", flags.hole_weight,
-                  "Stretch-energy factor of the faces that close holes (paper §5: 1e-6)")
+                  "Stretch-energy factor of the faces that close holes (paper §5 suggests 1e-6, "
+                  "which lets holes collapse into slits the remesh bridges)")
+      ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
 }
 

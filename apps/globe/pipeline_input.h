@@ -15,7 +15,7 @@ namespace globe::cli {
 struct PipelineFlags {
   bool largest_component = false;
   bool repair_degenerate = false;
-  double hole_weight = kDefaultHoleWeight;  ///< energy factor of hole faces (paper: 1e-6)
+  double hole_weight = kDefaultHoleWeight;  ///< energy factor of hole faces (mesh/holes.h)
 };
 
 /// Adds --largest-component, --repair-degenerate and --hole-weight.

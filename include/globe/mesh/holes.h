@@ -1,8 +1,9 @@
 // Closing the holes of an open genus-0 mesh so that it can be parametrized on the sphere
 // (paper §5, the David of Figure 14): every boundary loop is triangulated, the added faces are
 // appended after the input's faces and flagged in Mesh::hole_faces, whose stretch energy the
-// spherical parametrization then scales by a small weight (kDefaultHoleWeight, the paper's 1e-6)
-// and whose samples the remesher marks invalid. The input's vertices and faces are never changed.
+// spherical parametrization then scales by a small weight (kDefaultHoleWeight; the paper's
+// "e.g. 1e-6" lets holes collapse into slits, see below) and whose samples the remesher marks
+// invalid. The input's vertices and faces are never changed.
 //
 // Algorithm (per boundary loop, O(n log n) for a loop of n edges):
 //   split the loop into simple cycles at repeated (pinched) vertices
@@ -27,7 +28,14 @@ namespace globe {
 
 /// Weight on the stretch energy of hole faces during spherical parametrization (paper §5:
 /// "we reduce the energy computed on all hole faces by a constant factor (e.g. 10^-6)").
-inline constexpr double kDefaultHoleWeight = 1e-6;
+/// 3e-2, not the paper's example 1e-6: at 1e-6 the optimizer keeps the boundary's length but
+/// folds the hole into a slit or a star of near-zero spherical area, the geometry image samples
+/// both rims of the slit as neighbours and the remesh bridges the hole (demosthenes 72.8 dB, 2
+/// remesh loops for 1 hole). Measured on the five with-holes models (docs/robustness.md): from
+/// 3e-2 up every hole larger than a grid cell stays an open disk on the sphere (one remesh loop
+/// per hole, no grid cell needs opening), PSNR is 0.05–9.3 dB higher than at 1e-6, and the holes
+/// still cost at most 2.1 % of the samples (weight 1, the cap's fair share: 5.6 %).
+inline constexpr double kDefaultHoleWeight = 3e-2;
 
 struct HoleFillOptions {
   /// Insert interior vertices into large hole triangles and flip to Delaunay (Liepa 2003), so long
