@@ -36,6 +36,7 @@ struct RemeshArgs {
   std::uint64_t seed = 1;
   std::int64_t samples = 1'000'000;
   bool no_metrics = false;
+  bool keep_orientation = false;
   PipelineFlags pipeline;
   CommonFlags common;
 };
@@ -81,6 +82,7 @@ void run_remesh(const RemeshArgs& a) {
   o.n = a.n > 0 ? a.n : default_n(type);
   o.map.kind = parse_domain_map_kind(a.map);
   o.metrics = !a.no_metrics;
+  o.optimize_orientation = !a.keep_orientation;
   o.compare.samples = a.samples;
   o.compare.seed = a.seed;
   const Progress progress = make_progress_printer(a.common.quiet);
@@ -184,6 +186,19 @@ void run_remesh(const RemeshArgs& a) {
   j["spherical_area_over_4pi"] = r.spherical_area / kFourPi;
   j["stretch_efficiency_ds"] = r.stretch_efficiency_ds;
   j["stretch_efficiency_dm"] = r.stretch_dm.efficiency;
+  {
+    const OrientResult& ot = r.orientation;
+    nlohmann::json rot = nlohmann::json::array();
+    for (int i = 0; i < 3; ++i)
+      rot.push_back({ot.rotation(i, 0), ot.rotation(i, 1), ot.rotation(i, 2)});
+    j["orientation"] = {{"optimized", o.optimize_orientation},
+                        {"rotation", rot},
+                        {"angle_degrees", ot.angle * 180.0 / kPi},
+                        {"coarse_n", ot.n},
+                        {"coarse_efficiency_dm_before", ot.efficiency_before},
+                        {"coarse_efficiency_dm_after", ot.efficiency_after},
+                        {"evaluations", ot.evaluations}};
+  }
   if (o.metrics) {
     auto num = [](double v) {
       return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
@@ -196,11 +211,11 @@ void run_remesh(const RemeshArgs& a) {
     j["bbox_diagonal"] = r.accuracy.bbox_diagonal;
     j["metric_samples"] = r.accuracy.samples;
   }
-  j["seconds"] = {{"read", seconds_read},           {"param", seconds_param},
-                  {"domain", r.seconds_domain},     {"locator", r.seconds_locator},
-                  {"sampling", r.seconds_sampling}, {"remesh", r.seconds_remesh},
-                  {"metrics", r.seconds_metrics},   {"write", seconds_write},
-                  {"total", total.seconds()}};
+  j["seconds"] = {{"read", seconds_read},       {"param", seconds_param},
+                  {"domain", r.seconds_domain}, {"locator", r.seconds_locator},
+                  {"orient", r.seconds_orient}, {"sampling", r.seconds_sampling},
+                  {"remesh", r.seconds_remesh}, {"metrics", r.seconds_metrics},
+                  {"write", seconds_write},     {"total", total.seconds()}};
   j["outputs"] = a.output;
   j["notes"] = notes;
   write_string_atomically(std::filesystem::path(a.output) / "report.json", j.dump(2) + "\n");
@@ -254,6 +269,9 @@ void register_remesh_command(CLI::App& app) {
   sub->add_option("--samples", args->samples, "Samples per side for PSNR (default 1000000)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 34));
   sub->add_flag("--no-metrics", args->no_metrics, "Skip PSNR/rms/Hausdorff");
+  sub->add_flag("--keep-orientation", args->keep_orientation,
+                "Sample the parametrization as given instead of rotating it to the orientation "
+                "that maximizes the D->M stretch efficiency");
   add_pipeline_flags(sub, args->pipeline);
   add_common_flags(sub, args->common);
   sub->callback([args] { run_remesh(*args); });

@@ -88,7 +88,10 @@ std::vector<Face> triangulate_quads(const DomainGrid& grid,
 
 std::vector<Face> grid_triangles(const DomainGrid& grid, const std::vector<Vec3>& positions) {
   if (!grid.triangles.empty()) return grid.triangles;
-  if (positions.empty()) return triangulate_quads(grid);
+  // Flat octahedron at n = 1: every quad's 0–2 diagonal joins the two poles (one edge four
+  // times after welding); only the default pattern is a manifold.
+  if (positions.empty() || (grid.type == DomainType::FlatOctahedron && grid.n == 1))
+    return triangulate_quads(grid);
   if (static_cast<Index>(positions.size()) != grid.n_samples())
     throw_invalid_input("grid_triangles: " + std::to_string(positions.size()) +
                         " positions for a grid of " + std::to_string(grid.n_samples()) +

@@ -19,7 +19,15 @@ GridRemesh build_remesh(const DomainGrid& grid, const SurfaceSamples& samples) {
 
   std::vector<Face> faces = grid.triangles;
   faces.reserve(grid.triangles.size() + 2 * grid.quads.size());
+  // Flat octahedron at n = 1: the four quads' 0–2 diagonals all join the two poles (the same
+  // edge after welding), so only the flat faces' own edges give a manifold.
+  const bool fixed = grid.type == DomainType::FlatOctahedron && grid.n == 1;
+  if (fixed) {
+    const std::vector<Face> t = triangulate_quads(grid);
+    faces.insert(faces.end(), t.begin(), t.end());
+  }
   for (const Quad& q : grid.quads) {
+    if (fixed) break;
     // Split along the diagonal that is shorter on the sampled surface (the paper's heuristic).
     if ((P[q[0]] - P[q[2]]).squaredNorm() <= (P[q[1]] - P[q[3]]).squaredNorm()) {
       faces.push_back({q[0], q[1], q[2]});

@@ -39,8 +39,20 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
   r.sphere_points = grid_sphere_points(r.grid, map);
   r.seconds_domain = watch.seconds();
 
-  r.samples = sample_surface(mesh, sphere_points, r.sphere_points, options.sample, progress);
-  r.seconds_locator = r.samples.seconds_locator;
+  watch.reset();
+  report_progress(progress, "locator", 0.0);
+  const SphereLocator locator(sphere_points, mesh.faces,
+                              {.resolution = options.sample.locator_resolution});
+  r.seconds_locator = watch.seconds();
+  if (options.optimize_orientation) {
+    report_progress(progress, "orientation", 0.0);
+    r.orientation = optimize_orientation(mesh, sphere_points, locator, map, options.orient);
+    const Mat3 Rt = r.orientation.rotation.transpose();
+    for (Vec3& q : r.sphere_points) q = Rt * q;
+  }
+  r.seconds_orient = r.orientation.seconds;
+  r.samples = sample_surface(mesh, locator, r.sphere_points, options.sample, progress);
+  r.samples.seconds_locator = r.seconds_locator;
   r.seconds_sampling = r.samples.seconds_sampling;
 
   // Hole faces shrink on the sphere (their energy is down-weighted) and may fall between samples;
@@ -58,7 +70,8 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
       const Face& t = mesh.faces[f];
       const Vec3 c = sphere_points[t[0]] + sphere_points[t[1]] + sphere_points[t[2]];
       if (!(c.norm() > 0.0)) continue;
-      const GridCoord gc = domain_to_grid(g, map.to_domain(c.normalized()));
+      const Vec3 s = r.orientation.rotation * c.normalized();  // into the domain map's frame
+      const GridCoord gc = domain_to_grid(g, map.to_domain(s));
       const int i = std::clamp(static_cast<int>(std::floor(gc.x)), 0, std::max(cells_x - 1, 0));
       const int j = std::clamp(static_cast<int>(std::floor(gc.y)), 0, std::max(cells_y - 1, 0));
       Index corner[4];

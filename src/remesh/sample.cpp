@@ -37,9 +37,17 @@ SurfaceSamples sample_surface(const Mesh& mesh, std::span<const Vec3> sphere_poi
   report_progress(progress, "locator", 0.0);
   const SphereLocator locator(sphere_points, mesh.faces,
                               {.resolution = options.locator_resolution});
+  const double seconds_locator = watch.seconds();
+  SurfaceSamples out = sample_surface(mesh, locator, queries, options, progress);
+  out.seconds_locator = seconds_locator;
+  return out;
+}
+
+SurfaceSamples sample_surface(const Mesh& mesh, const SphereLocator& locator,
+                              std::span<const Vec3> queries, const SampleOptions& options,
+                              const Progress& progress) {
+  Stopwatch watch;
   SurfaceSamples out;
-  out.seconds_locator = watch.seconds();
-  watch.reset();
 
   std::vector<Vec3> computed_normals;
   const std::vector<Vec3>* normals = nullptr;

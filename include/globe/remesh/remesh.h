@@ -20,6 +20,7 @@
 #include "globe/mesh/mesh.h"
 #include "globe/metrics/compare.h"
 #include "globe/metrics/stretch_dm.h"
+#include "globe/remesh/orient.h"
 #include "globe/remesh/sample.h"
 #include "globe/sphere/parametrize.h"
 
@@ -55,6 +56,11 @@ struct RemeshOptions {
   bool metrics = true;     ///< compute PSNR / rms / Hausdorff against the input (costs ~1 s)
   CompareOptions compare;  ///< samples and seed of the accuracy measurement
   bool stretch_sm = true;  ///< measure the S → M efficiency of the parametrization
+  /// Rotate the parametrization to the orientation that maximizes the D → M stretch efficiency
+  /// of this domain and map (remesh/orient.h; ~0.1 s) before sampling. The parametrization is
+  /// only defined up to a rotation; false samples it as given.
+  bool optimize_orientation = true;
+  OrientOptions orient;  ///< the search's coarse grid and steps
   /// Beyond the paper (§7): when the pipeline parametrizes for this remesh, minimize the stretch
   /// of D → M instead of S → M by modulating the sphere optimizer's metric with this domain's
   /// D → S map (remesh_param_options). remesh_geometry_image itself ignores it.
@@ -74,8 +80,11 @@ struct RemeshOptions {
 SphereParamOptions remesh_param_options(const RemeshOptions& options, SphereParamOptions base = {});
 
 struct RemeshResult {
-  DomainGrid grid;                     ///< the unfolded sample grid (D → I)
-  std::vector<Vec3> sphere_points;     ///< #S D → S images of the grid samples
+  DomainGrid grid;  ///< the unfolded sample grid (D → I)
+  /// #S sphere points of the grid samples on the given parametrization's sphere: Rᵀ ψ(d) for
+  /// the D → S map ψ and the orientation R (identity unless optimize_orientation).
+  std::vector<Vec3> sphere_points;
+  OrientResult orientation;            ///< R and the coarse D → M efficiency before / after
   SurfaceSamples samples;              ///< #S surface samples (the geometry image channels)
   GridRemesh remesh;                   ///< the watertight remesh
   StretchDmResult stretch_dm;          ///< L² stretch of D → M (Table 3)
@@ -91,6 +100,7 @@ struct RemeshResult {
   CompareResult accuracy;         ///< input (non-hole faces) vs remesh; zeros if metrics == false
   double seconds_domain = 0.0;    ///< grid + D → S
   double seconds_locator = 0.0;   ///< spatial structure
+  double seconds_orient = 0.0;    ///< orientation search
   double seconds_sampling = 0.0;  ///< locating and interpolating
   double seconds_remesh = 0.0;    ///< welding + triangulating
   double seconds_metrics = 0.0;   ///< stretch + PSNR

@@ -13,6 +13,7 @@
 
 #include "globe/core/progress.h"
 #include "globe/mesh/mesh.h"
+#include "globe/sphere/locate.h"
 
 namespace globe {
 
@@ -51,6 +52,11 @@ std::vector<Vec3> vertex_normals(const Mesh& mesh);
 /// at the sphere points `queries` (#S unit vectors). Throws globe::Error(InvalidInput) if
 /// sphere_points does not have #V entries or the triangulation is invalid (see SphereLocator).
 SurfaceSamples sample_surface(const Mesh& mesh, std::span<const Vec3> sphere_points,
+                              std::span<const Vec3> queries, const SampleOptions& options = {},
+                              const Progress& progress = {});
+
+/// The same with a prebuilt `locator` over sphere_points and mesh.faces (seconds_locator = 0).
+SurfaceSamples sample_surface(const Mesh& mesh, const SphereLocator& locator,
                               std::span<const Vec3> queries, const SampleOptions& options = {},
                               const Progress& progress = {});
 
