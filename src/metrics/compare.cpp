@@ -9,6 +9,7 @@
 #include <exception>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -56,49 +57,56 @@ void check_options(const CompareOptions& options) {
                         std::to_string(options.samples) + ")");
 }
 
-SurfaceDistance distance_to_tree(const Mesh& x, const TriangleBvh& tree_y,
-                                 const CompareOptions& options, const Progress& progress) {
-  const TriangleBvh* tree = &tree_y;
-
-  // Per-face sample counts by cumulative rounding of the area share: exact total, stratified.
-  const Index nf = x.n_faces();
-  std::vector<double> area(nf);
-  double total = 0.0;
-  for (Index f = 0; f < nf; ++f) total += (area[f] = face_area(x, f));
-  if (!(total > 0.0))
-    throw_invalid_input("compare: mesh '" + x.name + "' has no face of positive area");
-  std::vector<std::int64_t> first(nf + 1, 0);  // first sample index of each face
-  {
+// One one-sided pass X → Y cut into fixed blocks of consecutive faces (~4096 samples each,
+// independent of the thread count), so that both passes of compare_meshes can share one parallel
+// loop and the sums, taken in block order, are deterministic.
+class DistancePass {
+ public:
+  DistancePass(const Mesh& x, const TriangleBvh& tree_y, const CompareOptions& options)
+      : x_(x), tree_(tree_y), options_(options) {
+    // Per-face sample counts by cumulative rounding of the area share: exact total, stratified.
+    const Index nf = x.n_faces();
+    std::vector<double> area(nf);
+    double total = 0.0;
+    for (Index f = 0; f < nf; ++f) total += (area[f] = face_area(x, f));
+    if (!(total > 0.0))
+      throw_invalid_input("compare: mesh '" + x.name + "' has no face of positive area");
+    first_.assign(nf + 1, 0);  // first sample index of each face
     double cum = 0.0;
     const auto n = static_cast<double>(options.samples);
     for (Index f = 0; f < nf; ++f) {
       cum += area[f];
-      first[f + 1] = std::min<std::int64_t>(options.samples,
-                                            static_cast<std::int64_t>(std::floor(n * cum / total)));
+      first_[f + 1] = std::min<std::int64_t>(
+          options.samples, static_cast<std::int64_t>(std::floor(n * cum / total)));
     }
-    first[nf] = options.samples;
+    first_[nf] = options.samples;
+    constexpr std::int64_t kBlockSamples = 4096;
+    block_begin_.push_back(0);
+    for (Index f = 0; f < nf; ++f)
+      if (first_[f + 1] - first_[block_begin_.back()] >= kBlockSamples)
+        block_begin_.push_back(f + 1);
+    if (block_begin_.back() != nf) block_begin_.push_back(nf);
+    const std::size_t nb = n_blocks();
+    block_sq_.assign(nb, 0.0);
+    block_sum_.assign(nb, 0.0);
+    block_max_.assign(nb, 0.0);
   }
 
-  // Faces with at least this many samples gather candidate triangles once for all of them, unless
-  // more than kSharedPerSample · count + kSharedBase triangles come near the face.
-  constexpr std::int64_t kMinSharedSamples = 3;
-  constexpr std::size_t kSharedPerSample = 16, kSharedBase = 64;
+  std::size_t n_blocks() const { return block_begin_.size() - 1; }
 
-  // Fixed blocks of consecutive faces (independent of the thread count) → deterministic sums.
-  constexpr std::int64_t kBlockSamples = 4096;
-  std::vector<Index> block_begin{0};
-  for (Index f = 0; f < nf; ++f)
-    if (first[f + 1] - first[block_begin.back()] >= kBlockSamples) block_begin.push_back(f + 1);
-  if (block_begin.back() != nf) block_begin.push_back(nf);
-  const std::size_t nblocks = block_begin.size() - 1;
-  std::vector<double> block_sq(nblocks, 0.0), block_sum(nblocks, 0.0), block_max(nblocks, 0.0);
-
-  auto run_block = [&](std::size_t b) {
+  void run_block(std::size_t b) {
+    // Faces with at least this many samples gather candidate triangles once for all of them,
+    // unless more than kSharedPerSample · count + kSharedBase triangles come near the face.
+    constexpr std::int64_t kMinSharedSamples = 3;
+    constexpr std::size_t kSharedPerSample = 16, kSharedBase = 64;
+    const Mesh& x = x_;
+    const TriangleBvh* tree = &tree_;
+    const CompareOptions& options = options_;
     double sq = 0.0, sum = 0.0, mx = 0.0;
     Index hint = -1;
     std::vector<std::pair<double, Index>> near;  // (box distance to the face centre, slot)
-    for (Index f = block_begin[b]; f < block_begin[b + 1]; ++f) {
-      const std::int64_t count = first[f + 1] - first[f];
+    for (Index f = block_begin_[b]; f < block_begin_[b + 1]; ++f) {
+      const std::int64_t count = first_[f + 1] - first_[f];
       if (count <= 0) continue;
       const Face& t = x.faces[f];
       const Vec3& a = x.positions[t[0]];
@@ -166,35 +174,61 @@ SurfaceDistance distance_to_tree(const Mesh& x, const TriangleBvh& tree_y,
         add(best2);
       }
     }
-    block_sq[b] = sq;
-    block_sum[b] = sum;
-    block_max[b] = mx;
-  };
+    block_sq_[b] = sq;
+    block_sum_[b] = sum;
+    block_max_[b] = mx;
+  }
 
-  // A few parallel rounds so that progress is reported (and cancellation honoured) from this
-  // thread only.
+  SurfaceDistance result() const {
+    double sq = 0.0, sum = 0.0, mx = 0.0;
+    for (std::size_t b = 0; b < n_blocks(); ++b) {
+      sq += block_sq_[b];
+      sum += block_sum_[b];
+      mx = std::max(mx, block_max_[b]);
+    }
+    SurfaceDistance out;
+    out.samples = options_.samples;
+    out.rms = std::sqrt(sq / static_cast<double>(options_.samples));
+    out.mean = sum / static_cast<double>(options_.samples);
+    out.max = mx;
+    return out;
+  }
+
+ private:
+  const Mesh& x_;
+  const TriangleBvh& tree_;
+  const CompareOptions& options_;
+  std::vector<std::int64_t> first_;
+  std::vector<Index> block_begin_;
+  std::vector<double> block_sq_, block_sum_, block_max_;
+};
+
+// Runs every block of `passes` (in one parallel loop, so the two directions of compare_meshes
+// overlap instead of each ending on a serial tail) in a few rounds, so that progress is reported
+// (and cancellation honoured) from this thread only.
+void run_passes(std::span<DistancePass* const> passes, const Progress& progress) {
+  std::vector<std::pair<DistancePass*, std::size_t>> jobs;
+  for (DistancePass* p : passes)
+    for (std::size_t b = 0; b < p->n_blocks(); ++b) jobs.emplace_back(p, b);
   constexpr std::size_t kRounds = 20;
+  const std::size_t n = jobs.size();
   for (std::size_t r = 0; r < kRounds; ++r) {
-    const std::size_t lo = nblocks * r / kRounds, hi = nblocks * (r + 1) / kRounds;
+    const std::size_t lo = n * r / kRounds, hi = n * (r + 1) / kRounds;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(lo, hi, 1),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t b = range.begin(); b != range.end(); ++b) run_block(b);
+                        for (std::size_t k = range.begin(); k != range.end(); ++k)
+                          jobs[k].first->run_block(jobs[k].second);
                       });
     report_progress(progress, "surface distance", static_cast<double>(r + 1) / kRounds);
   }
+}
 
-  double sq = 0.0, sum = 0.0, mx = 0.0;
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    sq += block_sq[b];
-    sum += block_sum[b];
-    mx = std::max(mx, block_max[b]);
-  }
-  SurfaceDistance out;
-  out.samples = options.samples;
-  out.rms = std::sqrt(sq / static_cast<double>(options.samples));
-  out.mean = sum / static_cast<double>(options.samples);
-  out.max = mx;
-  return out;
+SurfaceDistance distance_to_tree(const Mesh& x, const TriangleBvh& tree_y,
+                                 const CompareOptions& options, const Progress& progress) {
+  DistancePass pass(x, tree_y, options);
+  DistancePass* passes[] = {&pass};
+  run_passes(passes, progress);
+  return pass.result();
 }
 
 }  // namespace
@@ -210,12 +244,6 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
 CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions& options,
                              const Progress& progress) {
   Stopwatch watch;
-  auto half = [&](double offset) -> Progress {
-    if (!progress) return {};
-    return [&progress, offset](std::string_view, double fraction) {
-      return progress("compare", offset + 0.5 * fraction);
-    };
-  };
   check_options(options);
   check_faces(a, "mesh");
   check_faces(b, "mesh");
@@ -239,8 +267,13 @@ CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions&
       });
   if (error_b) std::rethrow_exception(error_b);
   if (error_a) std::rethrow_exception(error_a);
-  const SurfaceDistance ab = distance_to_tree(a, *tree_b, options, half(0.0));
-  const SurfaceDistance ba = distance_to_tree(b, *tree_a, options, half(0.5));
+  DistancePass pass_ab(a, *tree_b, options), pass_ba(b, *tree_a, options);
+  DistancePass* passes[] = {&pass_ab, &pass_ba};
+  run_passes(passes, progress ? Progress([&progress](std::string_view, double fraction) {
+               return progress("compare", fraction);
+             })
+                              : Progress{});
+  const SurfaceDistance ab = pass_ab.result(), ba = pass_ba.result();
   CompareResult r;
   r.rms_a_to_b = ab.rms;
   r.rms_b_to_a = ba.rms;
