@@ -244,7 +244,9 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
       r.global_newton_iterations += gs.iterations;
       r.seconds_newton_hessians += gs.seconds_hessian;
       r.seconds_newton_solves += gs.seconds_solve;
+      r.global_newton_factorizations += gs.factorizations;
       level.newton_iterations = gs.iterations;
+      level.factorizations = gs.factorizations;
       level.energy_before = gs.energy_before;
       level.energy_after = gs.energy_after;
     }

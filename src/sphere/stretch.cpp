@@ -34,6 +34,7 @@ struct Accumulator {
   double mesh_area = 0.0;
   double sphere_area = 0.0;
   double linf = 0.0;
+  bool plan_only = false;  // record the subdivision depth only (plan_face_stretch)
 };
 
 // |Σ d_j P_j|² for a barycentric difference d (Σ d_j = 0), from squared edge lengths only.
@@ -152,7 +153,7 @@ void integrate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVe
   }
   if (leaf) {
     *deepest = std::max(*deepest, level);
-    evaluate_piece(v0, v1, v2, m, o, metric, acc);
+    if (!acc.plan_only) evaluate_piece(v0, v1, v2, m, o, metric, acc);
     return;
   }
   const PieceVertex m01 = midpoint(v0, v1, n);
@@ -195,6 +196,9 @@ FaceStretch face_stretch_impl(const Vec3& p0, const Vec3& p1, const Vec3& p2, co
   }
   const int i = e, j = (e + 1) % 3, k = (e + 2) % 3;
   Accumulator acc;
+  // A plan needs the split and the depths only, which depend on chord lengths, not on the
+  // pieces' values (it was 1 of the 11 evaluations per face Hessian).
+  acc.plan_only = plan_out != nullptr;
   const Vec3& A = v[i].q;
   const Vec3& B = v[j].q;
   const Vec3& C = v[k].q;

@@ -83,6 +83,7 @@ struct SphereParamOptions {
 struct SphereParamLevel {
   Index vertices = 0;          ///< #V of the progressive mesh at that point
   int newton_iterations = 0;   ///< accepted all-vertex Newton steps
+  int factorizations = 0;      ///< sparse Cholesky factorizations (steps reuse the last one)
   Index healed_vertices = 0;   ///< seeds of the healing pass
   double energy_before = 0.0;  ///< optimized energy (with regularizer) entering the level
   double energy_after = 0.0;
@@ -101,6 +102,7 @@ struct SphereParamResult {
   std::int64_t vertex_visits = 0;        ///< single-vertex optimizations performed
   int global_relaxations = 0;            ///< full priority-queue passes
   int global_newton_iterations = 0;      ///< accepted all-vertex Newton steps
+  int global_newton_factorizations = 0;  ///< their sparse Cholesky factorizations
   double seconds_newton_hessians = 0.0;  ///< of seconds_param: face Hessians + assembly
   double seconds_newton_solves = 0.0;    ///< of seconds_param: sparse Cholesky
   std::vector<SphereParamLevel> levels;  ///< every global relaxation, coarse to fine

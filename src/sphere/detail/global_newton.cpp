@@ -16,10 +16,16 @@
 
 // OpenBLAS (under CHOLMOD's supernodal kernels) splits work by its own thread count, which
 // changes the rounding: pin it to one thread while we factorize so results depend only on our
-// inputs. Weak: with another BLAS these are null and nothing is pinned.
+// inputs. Weak: with another BLAS these are null and nothing is pinned. CHOLMOD's own OpenMP
+// loops (4 threads, compiled in, around every large supernode) only scatter and gather; on two
+// cores their fork/join and spinning cost more than they save (bunny final level: 0.71 -> 0.43
+// CPU s per factorization when serial, same factor bit for bit), so OpenMP is made inactive
+// (max active levels 0) for the duration of a call too.
 extern "C" {
 void openblas_set_num_threads(int) __attribute__((weak));
 int openblas_get_num_threads() __attribute__((weak));
+void omp_set_max_active_levels(int) __attribute__((weak));
+int omp_get_max_active_levels() __attribute__((weak));
 }
 
 namespace globe::detail {
@@ -54,15 +60,21 @@ class ScopedSerialBlas {
       previous_ = openblas_get_num_threads();
       openblas_set_num_threads(1);
     }
+    if (omp_get_max_active_levels && omp_set_max_active_levels) {
+      previous_levels_ = omp_get_max_active_levels();
+      omp_set_max_active_levels(0);
+    }
   }
   ~ScopedSerialBlas() {
     if (previous_ > 0) openblas_set_num_threads(previous_);
+    if (previous_levels_ >= 0) omp_set_max_active_levels(previous_levels_);
   }
   ScopedSerialBlas(const ScopedSerialBlas&) = delete;
   ScopedSerialBlas& operator=(const ScopedSerialBlas&) = delete;
 
  private:
   int previous_ = 0;
+  int previous_levels_ = -1;
 };
 
 // The sparse pattern of the 2n×2n Hessian (both triangles) and, for every face, the value slot
@@ -151,9 +163,10 @@ Pattern build_pattern(const std::vector<Face>& faces, Index nf, const std::vecto
 
 // Gradient and Hessian of one face's energy in the tangent coordinates x (q_i = normalize(s_i +
 // x_2i u_i + x_2i+1 w_i)) by central differences of the energy itself: 28 evaluations.
+// H null: the gradient only (12 evaluations).
 bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
                            double weight, const StretchOptions& stretch, const FaceMetric* metric,
-                           Vec6& g, Mat6& H) {
+                           Vec6& g, Mat6* H) {
   const double c2 = std::min(
       {(s[1] - s[0]).squaredNorm(), (s[2] - s[1]).squaredNorm(), (s[0] - s[2]).squaredNorm()});
   const double h = 1e-4 * std::sqrt(c2);
@@ -176,8 +189,9 @@ bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], co
     fm[k] = eval(x);
     if (!std::isfinite(fp[k]) || !std::isfinite(fm[k])) return false;
     g[k] = (fp[k] - fm[k]) / (2 * h);
-    H(k, k) = (fp[k] - 2 * f0 + fm[k]) / (h * h);
+    if (H) (*H)(k, k) = (fp[k] - 2 * f0 + fm[k]) / (h * h);
   }
+  if (!H) return true;
   for (int k = 0; k < 6; ++k)
     for (int l = k + 1; l < 6; ++l) {
       Vec6 x = Vec6::Zero();
@@ -185,7 +199,7 @@ bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], co
       x[l] = h;
       const double fpp = eval(x);
       if (!std::isfinite(fpp)) return false;
-      H(k, l) = H(l, k) = (fpp - fp[k] - fp[l] + f0) / (h * h);
+      (*H)(k, l) = (*H)(l, k) = (fpp - fp[k] - fp[l] + f0) / (h * h);
     }
   return true;
 }
@@ -196,8 +210,9 @@ bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], co
 // a canonical triangle with those chords) and chain through the closed-form first and second
 // derivatives of c_ij(x): ∂c_ij/∂x_ik = -2 t_ik·s_j, ∂²c_ij/∂x_ik∂x_il = 2 δ_kl s_i·s_j,
 // ∂²c_ij/∂x_ik∂x_jl = -2 t_ik·t_jl (t_i0 = u_i, t_i1 = w_i).
+// H null: the gradient only (6 evaluations).
 bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
-                              double weight, const StretchOptions& stretch, Vec6& g, Mat6& H) {
+                              double weight, const StretchOptions& stretch, Vec6& g, Mat6* H) {
   static constexpr int kEdge[3][2] = {{0, 1}, {1, 2}, {2, 0}};
   double c[3];
   for (int m = 0; m < 3; ++m) c[m] = (s[kEdge[m][0]] - s[kEdge[m][1]]).squaredNorm();
@@ -227,21 +242,12 @@ bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3],
   auto at = [&](double a, double b, double e) {
     return energy(c[0] + a * d[0], c[1] + b * d[1], c[2] + e * d[2]);
   };
-  const double e0 = at(0, 0, 0);
   const double ep[3] = {at(1, 0, 0), at(0, 1, 0), at(0, 0, 1)};
   const double em[3] = {at(-1, 0, 0), at(0, -1, 0), at(0, 0, -1)};
-  const double e01 = at(1, 1, 0), e12 = at(0, 1, 1), e02 = at(1, 0, 1);
-  for (double x : {e0, ep[0], ep[1], ep[2], em[0], em[1], em[2], e01, e12, e02})
+  for (double x : {ep[0], ep[1], ep[2], em[0], em[1], em[2]})
     if (!std::isfinite(x)) return false;
   Eigen::Vector3d ge;
-  Eigen::Matrix3d He;
-  for (int m = 0; m < 3; ++m) {
-    ge[m] = (ep[m] - em[m]) / (2.0 * d[m]);
-    He(m, m) = (ep[m] - 2.0 * e0 + em[m]) / (d[m] * d[m]);
-  }
-  He(0, 1) = He(1, 0) = (e01 - ep[0] - ep[1] + e0) / (d[0] * d[1]);
-  He(1, 2) = He(2, 1) = (e12 - ep[1] - ep[2] + e0) / (d[1] * d[2]);
-  He(0, 2) = He(2, 0) = (e02 - ep[0] - ep[2] + e0) / (d[0] * d[2]);
+  for (int m = 0; m < 3; ++m) ge[m] = (ep[m] - em[m]) / (2.0 * d[m]);
   const Vec3* t[3][2] = {{&u[0], &w[0]}, {&u[1], &w[1]}, {&u[2], &w[2]}};
   Eigen::Matrix<double, 3, 6> J = Eigen::Matrix<double, 3, 6>::Zero();
   for (int m = 0; m < 3; ++m) {
@@ -252,17 +258,28 @@ bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3],
     }
   }
   g = J.transpose() * ge;
-  H = J.transpose() * He * J;
+  if (!H) return true;
+  const double e0 = at(0, 0, 0);
+  const double e01 = at(1, 1, 0), e12 = at(0, 1, 1), e02 = at(1, 0, 1);
+  for (double x : {e0, e01, e12, e02})
+    if (!std::isfinite(x)) return false;
+  Eigen::Matrix3d He;
+  for (int m = 0; m < 3; ++m) He(m, m) = (ep[m] - 2.0 * e0 + em[m]) / (d[m] * d[m]);
+  He(0, 1) = He(1, 0) = (e01 - ep[0] - ep[1] + e0) / (d[0] * d[1]);
+  He(1, 2) = He(2, 1) = (e12 - ep[1] - ep[2] + e0) / (d[1] * d[2]);
+  He(0, 2) = He(2, 0) = (e02 - ep[0] - ep[2] + e0) / (d[0] * d[2]);
+  Mat6& Hm = *H;
+  Hm = J.transpose() * He * J;
   for (int m = 0; m < 3; ++m) {
     const int i = kEdge[m][0], j = kEdge[m][1];
     const double sij = s[i].dot(s[j]);
     for (int k = 0; k < 2; ++k) {
-      H(2 * i + k, 2 * i + k) += ge[m] * 2.0 * sij;
-      H(2 * j + k, 2 * j + k) += ge[m] * 2.0 * sij;
+      Hm(2 * i + k, 2 * i + k) += ge[m] * 2.0 * sij;
+      Hm(2 * j + k, 2 * j + k) += ge[m] * 2.0 * sij;
       for (int l = 0; l < 2; ++l) {
         const double x = ge[m] * -2.0 * t[i][k]->dot(*t[j][l]);
-        H(2 * i + k, 2 * j + l) += x;
-        H(2 * j + l, 2 * i + k) += x;
+        Hm(2 * i + k, 2 * j + l) += x;
+        Hm(2 * j + l, 2 * i + k) += x;
       }
     }
   }
@@ -327,9 +344,26 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     st.seconds_solve += analyze_watch.seconds();
   }
 
-  for (int it = 0; it < options.max_iterations; ++it) {
+  // Lagged factorization (Shamanskii): after a step with a fresh factor, further steps reuse
+  // it with the new gradient while they keep decreasing the energy well; those steps cost a
+  // gradient (6 evaluations per face, no eigen-decomposition) and two triangular solves
+  // instead of a Hessian and a factorization. The tangent frames of a stale step are the
+  // factor's, projected to the new tangent planes, so the factor's 2×2 blocks still match.
+  bool need_fresh = true;
+  int stale_run = 0;
+  double fresh_rel = 0.0, prev_rel = 0.0;
+  for (int it = 0; it < options.max_iterations;) {
     Stopwatch hessian_watch;
-    for (Index v = 0; v < nv; ++v) tangent_basis(pr.sphere[v], U[v], W[v]);
+    const bool fresh = need_fresh;
+    if (fresh) {
+      for (Index v = 0; v < nv; ++v) tangent_basis(pr.sphere[v], U[v], W[v]);
+    } else {
+      for (Index v = 0; v < nv; ++v) {
+        const Vec3& q = pr.sphere[v];
+        U[v] = (U[v] - U[v].dot(q) * q).normalized();
+        W[v] = q.cross(U[v]);
+      }
+    }
     parallel_faces(nf, threads, [&](Index f) {
       const Face& t = faces[f];
       const Vec3 s[3] = {pr.sphere[t[0]], pr.sphere[t[1]], pr.sphere[t[2]]};
@@ -338,55 +372,67 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
       const Vec3 p[3] = {pr.positions[t[0]], pr.positions[t[1]], pr.positions[t[2]]};
       Vec6 g;
       Mat6 Hf;
+      Mat6* hp = fresh ? &Hf : nullptr;
       bool ok = false;
       if (!pr.face_metric && options.reduced_hessian)
-        ok = face_derivatives_reduced(p, s, u, w, pr.face_weight[f], stretch, g, Hf);
-      if (!ok) ok = face_derivatives_full(p, s, u, w, pr.face_weight[f], stretch, metric(f), g, Hf);
+        ok = face_derivatives_reduced(p, s, u, w, pr.face_weight[f], stretch, g, hp);
+      if (!ok) ok = face_derivatives_full(p, s, u, w, pr.face_weight[f], stretch, metric(f), g, hp);
       if (!ok) {
         grad[f].setZero();
-        hess[f].setZero();
+        if (fresh) hess[f].setZero();
         return;
       }
+      grad[f] = g;
+      if (!fresh) return;
       // Projected Newton: clamp the face Hessian's eigenvalues positive.
       Eigen::SelfAdjointEigenSolver<Mat6> es(Hf);
       Vec6 lam = es.eigenvalues();
       const double lmax = std::max(lam.cwiseAbs().maxCoeff(), 1e-300);
       for (int k = 0; k < 6; ++k) lam[k] = std::max(lam[k], 1e-8 * lmax);
       hess[f] = es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
-      grad[f] = g;
     });
     // Assembly in face order (deterministic).
     G.setZero();
-    double* values = H.valuePtr();
-    std::fill(values, values + H.nonZeros(), 0.0);
     for (Index f = 0; f < nf; ++f) {
       const Face& t = faces[f];
-      const int* slot = &pattern.slot[static_cast<std::size_t>(f) * 36];
       for (int a = 0; a < 3; ++a) {
         const int va = var[t[a]];
         if (va < 0) continue;
         G[2 * va] += grad[f][2 * a];
         G[2 * va + 1] += grad[f][2 * a + 1];
       }
-      for (int k = 0; k < 36; ++k)
-        if (slot[k] >= 0) values[slot[k]] += hess[f](k / 6, k % 6);
     }
-    double dmax = 1e-300;
-    for (int i = 0; i < n_unknowns; ++i) dmax = std::max(dmax, values[pattern.diagonal_slot[i]]);
-    for (int i = 0; i < n_unknowns; ++i) {
-      double& d = values[pattern.diagonal_slot[i]];
-      d += 1e-9 * dmax + 1e-12 * d;
+    if (fresh) {
+      double* values = H.valuePtr();
+      std::fill(values, values + H.nonZeros(), 0.0);
+      for (Index f = 0; f < nf; ++f) {
+        const int* slot = &pattern.slot[static_cast<std::size_t>(f) * 36];
+        for (int k = 0; k < 36; ++k)
+          if (slot[k] >= 0) values[slot[k]] += hess[f](k / 6, k % 6);
+      }
+      double dmax = 1e-300;
+      for (int i = 0; i < n_unknowns; ++i) dmax = std::max(dmax, values[pattern.diagonal_slot[i]]);
+      for (int i = 0; i < n_unknowns; ++i) {
+        double& d = values[pattern.diagonal_slot[i]];
+        d += 1e-9 * dmax + 1e-12 * d;
+      }
     }
     st.seconds_hessian += hessian_watch.seconds();
 
     Stopwatch solve_watch;
-    cholesky.factorize(H);
-    if (cholesky.info() != Eigen::Success) break;
+    if (fresh) {
+      cholesky.factorize(H);
+      ++st.factorizations;
+      if (cholesky.info() != Eigen::Success) break;
+    }
     D = -cholesky.solve(G);
     st.seconds_solve += solve_watch.seconds();
-    if (!D.allFinite()) break;
-    const double slope = G.dot(D);
-    if (!(slope < 0.0)) break;
+    const double slope = D.allFinite() ? G.dot(D) : 0.0;
+    if (!(slope < 0.0)) {
+      if (fresh) break;
+      need_fresh = true;
+      continue;
+    }
 
     Stopwatch ls_watch;
     // Energy of the step t·D written into `out`, +inf if a triangle would flip or the degree
@@ -437,10 +483,27 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     // not convergence: it hit a nearly flipping triangle, and the next step, from a new
     // linearization, usually goes on (measured: cow x 1e6 stopped at a decrement of 1.4 % and
     // efficiency 0.411 instead of 0.436).
-    if (!accepted) break;
-    if (rel < options.relative_tolerance &&
-        (t == 1.0 || -slope < options.relative_tolerance * ecur))
-      break;
+    if (!accepted) {
+      if (fresh) break;
+      need_fresh = true;  // the stale direction failed: retry with a fresh factor
+      continue;
+    }
+    ++it;
+    stale_run = fresh ? 0 : stale_run + 1;
+    if (fresh) fresh_rel = rel;
+    const bool small = rel < options.relative_tolerance &&
+                       (t == 1.0 || -slope < options.relative_tolerance * ecur);
+    if (small) {
+      // A stale step's small gain says little about what a fresh one would do, unless the
+      // fresh step before it was already small.
+      if (fresh || fresh_rel < options.stale_stop_factor * options.relative_tolerance) break;
+      need_fresh = true;
+    } else {
+      // Refactor when the stale steps slow down (linear convergence) or after too many.
+      need_fresh = stale_run >= options.max_stale_steps ||
+                   (!fresh && rel < options.stale_slowdown * prev_rel);
+    }
+    prev_rel = rel;
   }
   st.energy_after = ecur;
   return st;

@@ -38,10 +38,22 @@ struct GlobalNewtonOptions {
   bool reduced_hessian = true;
   /// After an accepted full step, try 2, 4, 8 times as long while the energy keeps falling.
   bool extrapolate = true;
+  /// Steps in a row (at most) that reuse the last factorization with a new gradient (0 =
+  /// refactor at every step: plain projected Newton, the default). Measured at 3 (default
+  /// effort): bunny -6 % CPU at 0.7158 instead of 0.7160, but cow 0.4356 -> 0.4336 and horse
+  /// +7 % CPU (stale steps gained only about a third of a fresh one), so it stays off.
+  int max_stale_steps = 0;
+  /// Refactor when a stale step's relative decrease falls below this fraction of the previous
+  /// step's.
+  double stale_slowdown = 0.5;
+  /// A small stale step stops only if the last fresh step gained less than this multiple of
+  /// the tolerance; otherwise one more fresh step decides.
+  double stale_stop_factor = 4.0;
 };
 
 struct GlobalNewtonStats {
   int iterations = 0;
+  int factorizations = 0;
   double energy_before = 0.0;
   double energy_after = 0.0;
   double seconds_hessian = 0.0;
