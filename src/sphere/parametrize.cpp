@@ -1,5 +1,9 @@
 #include "globe/sphere/parametrize.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -194,15 +198,31 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   auto heal = [&]() -> Index {
     const Index nf = ref.n_faces();
     double etot = 0.0, atot = 0.0;
-    std::vector<double> density(nf);
-    for (Index f = 0; f < nf; ++f) {
+    std::vector<double> density(nf), fenergy(nf), farea(nf);
+    // Per-face slots filled in parallel, summed in face order: independent of the thread count.
+    auto body = [&](Index f) {
       const Face& t = ref.faces()[f];
       const FaceStretch fs =
           face_stretch(pos[t[0]], pos[t[1]], pos[t[2]], sph[t[0]], sph[t[1]], sph[t[2]], stretch,
                        metric_data ? &metric_data[f] : nullptr);
-      density[f] = weight[f] * fs.energy / std::max(fs.mesh_area, 1e-300);
-      etot += weight[f] * fs.energy;
-      atot += weight[f] * fs.mesh_area;
+      fenergy[f] = weight[f] * fs.energy;
+      farea[f] = weight[f] * fs.mesh_area;
+      density[f] = fenergy[f] / std::max(fs.mesh_area, 1e-300);
+    };
+    if (threads > 1 && nf >= 4096) {
+      tbb::task_arena arena(threads);
+      arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 1024),
+                          [&](const tbb::blocked_range<Index>& br) {
+                            for (Index f = br.begin(); f < br.end(); ++f) body(f);
+                          });
+      });
+    } else {
+      for (Index f = 0; f < nf; ++f) body(f);
+    }
+    for (Index f = 0; f < nf; ++f) {
+      etot += fenergy[f];
+      atot += farea[f];
     }
     heal_seeds.clear();
     for (Index f = 0; f < nf; ++f)
