@@ -6,8 +6,11 @@
 // report.json. An open input's holes are closed as `globe param` closes them (deterministic), and
 // its PREFIX.ply holds the closed mesh. --modulate-metric (beyond the paper, §7) parametrizes with
 // the D → S map's metric so that the stretch of D → M is minimized directly.
+#include <tbb/task_group.h>
+
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <memory>
 
 #include "cli_common.h"
@@ -34,7 +37,7 @@ struct RemeshArgs {
   bool modulate_metric = false;
   int effort = 2;
   std::uint64_t seed = 1;
-  std::int64_t samples = 1'000'000;
+  std::int64_t samples = RemeshOptions{}.compare.samples;
   bool no_metrics = false;
   bool keep_orientation = false;
   PipelineFlags pipeline;
@@ -81,7 +84,8 @@ void run_remesh(const RemeshArgs& a) {
   o.domain = type;
   o.n = a.n > 0 ? a.n : default_n(type);
   o.map.kind = parse_domain_map_kind(a.map);
-  o.metrics = !a.no_metrics;
+  const bool metrics = !a.no_metrics;
+  o.metrics = false;  // measured below, while the files are written
   o.optimize_orientation = !a.keep_orientation;
   o.compare.samples = a.samples;
   o.compare.seed = a.seed;
@@ -156,10 +160,35 @@ void run_remesh(const RemeshArgs& a) {
   }
   const double seconds_read = watch.seconds() - seconds_param;
 
-  const RemeshResult r = remesh_geometry_image(mesh, sphere, o, progress);
-  watch.reset();
-  write_remesh_files(a.output, r);
-  const double seconds_write = watch.seconds();
+  RemeshResult r = remesh_geometry_image(mesh, sphere, o, progress);
+  // The files and the accuracy measurement are independent: write on a worker while comparing
+  // here (compare reports progress, which must stay on this thread).
+  double seconds_write = 0.0;
+  std::exception_ptr write_error, compare_error;
+  tbb::task_group writer;
+  writer.run([&] {
+    Stopwatch w;
+    try {
+      write_remesh_files(a.output, r);
+    } catch (...) {
+      write_error = std::current_exception();
+    }
+    seconds_write = w.seconds();
+  });
+  try {
+    if (metrics) {
+      Stopwatch cw;
+      r.accuracy = remesh_accuracy(mesh, r, o.compare, progress);
+      r.seconds_compare = cw.seconds();
+      r.seconds_metrics += r.seconds_compare;
+    }
+  } catch (...) {
+    compare_error = std::current_exception();
+  }
+  writer.wait();
+  if (write_error) std::rethrow_exception(write_error);
+  if (compare_error) std::rethrow_exception(compare_error);
+  o.metrics = metrics;
 
   nlohmann::json j;
   j["input"] = a.input;
@@ -266,7 +295,8 @@ void register_remesh_command(CLI::App& app) {
   sub->add_option("--effort", args->effort, "Parametrization effort 0..5 (default 2)")
       ->check(CLI::Range(0, 5));
   sub->add_option("--seed", args->seed, "Random seed (parametrization and metric samples)");
-  sub->add_option("--samples", args->samples, "Samples per side for PSNR (default 1000000)")
+  sub->add_option("--samples", args->samples,
+                  "Samples per side for PSNR (default 250000: within 0.02 dB of 10^6)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 34));
   sub->add_flag("--no-metrics", args->no_metrics, "Skip PSNR/rms/Hausdorff");
   sub->add_flag("--keep-orientation", args->keep_orientation,

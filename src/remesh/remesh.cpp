@@ -1,8 +1,13 @@
 #include "globe/remesh/remesh.h"
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
+
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "globe/core/error.h"
@@ -20,6 +25,18 @@ SphereParamOptions remesh_param_options(const RemeshOptions& options, SpherePara
       DomainMetricField(DomainMap(options.domain, options.map), {.fill_normal = true});
   base.canonical_orientation = false;
   return base;
+}
+
+CompareResult remesh_accuracy(const Mesh& mesh, const RemeshResult& result,
+                              const CompareOptions& options, const Progress& progress) {
+  if (mesh.hole_faces.empty()) return compare_meshes(mesh, result.remesh.mesh, options, progress);
+  // The original surface is the input without the faces that close its holes.
+  Mesh original;
+  original.positions = mesh.positions;
+  original.name = mesh.name;
+  for (Index f = 0; f < mesh.n_faces(); ++f)
+    if (!mesh.is_hole_face(f)) original.faces.push_back(mesh.faces[f]);
+  return compare_meshes(original, result.remesh.mesh, options, progress);
 }
 
 RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> sphere_points,
@@ -102,34 +119,41 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
 
   watch.reset();
   report_progress(progress, "metrics", 0.0);
-  const std::vector<Vec3> dom = stretch_domain_points(r.grid);
-  r.stretch_dm = stretch_efficiency_dm(dom, r.samples.positions, r.remesh.sample_faces);
-  {
-    const DomainTessellation tess = tessellate_domain(options.domain, options.n);
-    r.stretch_efficiency_ds = stretch_efficiency_d2s(tess, map_tessellation(tess, map));
-  }
-  if (options.stretch_sm) {
-    // Hole faces get weight 0: the efficiency is the real surface's (shrunken hole faces would
-    // dominate it even at the parametrization's 1e-6), the embedding check covers every face.
-    StretchOptions so;
-    so.hole_face_weight = 0.0;
-    const StretchResult st = measure_stretch(mesh, sphere_points, so);
-    r.stretch_efficiency_sm = st.stretch_efficiency;
-    r.flipped_triangles = st.flipped_triangles;
-    r.spherical_area = st.spherical_area;
-  }
-  if (options.metrics) {
-    if (mesh.hole_faces.empty()) {
-      r.accuracy = compare_meshes(mesh, r.remesh.mesh, options.compare, progress);
-    } else {  // the original surface is the input without the faces that close its holes
-      Mesh original = mesh;
-      original.faces.clear();
-      for (Index f = 0; f < mesh.n_faces(); ++f)
-        if (!mesh.is_hole_face(f)) original.faces.push_back(mesh.faces[f]);
-      original.hole_faces.clear();
-      r.accuracy = compare_meshes(original, r.remesh.mesh, options.compare, progress);
+  // The stretch measures run beside the accuracy measurement (which reports progress, so it
+  // stays on this thread); they write disjoint fields of r.
+  tbb::task_group stretch_task;
+  stretch_task.run([&] {
+    Stopwatch sw;
+    const std::vector<Vec3> dom = stretch_domain_points(r.grid);
+    r.stretch_dm = stretch_efficiency_dm(dom, r.samples.positions, r.remesh.sample_faces);
+    {
+      const DomainTessellation tess = tessellate_domain(options.domain, options.n);
+      r.stretch_efficiency_ds = stretch_efficiency_d2s(tess, map_tessellation(tess, map));
     }
+    if (options.stretch_sm) {
+      // Hole faces get weight 0: the efficiency is the real surface's (shrunken hole faces would
+      // dominate it even at the parametrization's 1e-6), the embedding check covers every face.
+      StretchOptions so;
+      so.hole_face_weight = 0.0;
+      const StretchResult st = measure_stretch(mesh, sphere_points, so);
+      r.stretch_efficiency_sm = st.stretch_efficiency;
+      r.flipped_triangles = st.flipped_triangles;
+      r.spherical_area = st.spherical_area;
+    }
+    r.seconds_stretch = sw.seconds();
+  });
+  std::exception_ptr accuracy_error;
+  try {
+    if (options.metrics) {
+      Stopwatch cw;
+      r.accuracy = remesh_accuracy(mesh, r, options.compare, progress);
+      r.seconds_compare = cw.seconds();
+    }
+  } catch (...) {
+    accuracy_error = std::current_exception();
   }
+  stretch_task.wait();  // rethrows a stretch error first
+  if (accuracy_error) std::rethrow_exception(accuracy_error);
   r.seconds_metrics = watch.seconds();
   r.seconds = total.seconds();
   return r;
@@ -168,42 +192,65 @@ void write_geometry_image_files(const std::filesystem::path& dir, const DomainGr
       std::any_of(samples.valid.begin(), samples.valid.end(), [](std::uint8_t v) { return !v; });
   auto ok = [&](Index s) { return samples.valid.empty() || samples.valid[s] != 0; };
 
-  write_exr(dir / "geometry.exr", chart_strip(grid, masked ? 4 : 3, [&](Index s, float* px) {
-              for (int k = 0; k < 3; ++k) px[k] = static_cast<float>(samples.positions[s][k]);
-              if (masked) px[3] = ok(s) ? 1.0f : 0.0f;
-            }));
+  // The files are independent: write them concurrently. Errors are collected per file and the
+  // first in this fixed order is rethrown, so the message does not depend on the scheduling.
+  std::vector<std::function<void()>> jobs;
+  jobs.emplace_back([&] {
+    write_exr(dir / "geometry.exr", chart_strip(grid, masked ? 4 : 3, [&](Index s, float* px) {
+                for (int k = 0; k < 3; ++k) px[k] = static_cast<float>(samples.positions[s][k]);
+                if (masked) px[3] = ok(s) ? 1.0f : 0.0f;
+              }));
+  });
   if (!samples.normals.empty())
-    write_exr(dir / "normals.exr", chart_strip(grid, 3, [&](Index s, float* px) {
-                for (int k = 0; k < 3; ++k) px[k] = static_cast<float>(samples.normals[s][k]);
-              }));
+    jobs.emplace_back([&] {
+      write_exr(dir / "normals.exr", chart_strip(grid, 3, [&](Index s, float* px) {
+                  for (int k = 0; k < 3; ++k) px[k] = static_cast<float>(samples.normals[s][k]);
+                }));
+    });
   if (!samples.colors.empty())
-    write_exr(dir / "colors.exr", chart_strip(grid, 3, [&](Index s, float* px) {
-                for (int k = 0; k < 3; ++k) px[k] = samples.colors[s][k];
-              }));
+    jobs.emplace_back([&] {
+      write_exr(dir / "colors.exr", chart_strip(grid, 3, [&](Index s, float* px) {
+                  for (int k = 0; k < 3; ++k) px[k] = samples.colors[s][k];
+                }));
+    });
   if (!samples.texcoords.empty())
-    write_exr(dir / "texcoords.exr", chart_strip(grid, 3, [&](Index s, float* px) {
-                for (int k = 0; k < 2; ++k) px[k] = static_cast<float>(samples.texcoords[s][k]);
-              }));
-
-  std::vector<float> flat(ns * 3);
-  for (std::size_t s = 0; s < ns; ++s)
-    for (int k = 0; k < 3; ++k) flat[3 * s + k] = static_cast<float>(samples.positions[s][k]);
-  std::vector<std::int64_t> shape{grid.height, grid.width, 3};
-  if (grid.charts > 1) shape.insert(shape.begin(), grid.charts);
-  write_npy(dir / "geometry.npy", flat, shape);
-
-  if (masked) {
-    std::vector<std::uint8_t> mask(ns);
-    const FloatImage strip = chart_strip(grid, 1, [&](Index s, float* px) { px[0] = ok(s); });
-    for (std::size_t k = 0; k < ns; ++k) mask[k] = strip.data[k] > 0.5f ? 255 : 0;
-    write_png(dir / "mask.png", mask, strip.width, strip.height, 1);
-  }
-  const std::vector<std::uint8_t> rgb =
-      shade_geometry_image(samples.positions, samples.valid, grid.width, grid.height, grid.charts);
-  write_png(dir / "preview.png", rgb, grid.width * grid.charts, grid.height, 3);
-
-  write_mesh(remesh, dir / "remesh.ply", {.binary = true});
-  write_mesh(remesh, dir / "remesh.obj");
+    jobs.emplace_back([&] {
+      write_exr(dir / "texcoords.exr", chart_strip(grid, 3, [&](Index s, float* px) {
+                  for (int k = 0; k < 2; ++k) px[k] = static_cast<float>(samples.texcoords[s][k]);
+                }));
+    });
+  jobs.emplace_back([&] {
+    std::vector<float> flat(ns * 3);
+    for (std::size_t s = 0; s < ns; ++s)
+      for (int k = 0; k < 3; ++k) flat[3 * s + k] = static_cast<float>(samples.positions[s][k]);
+    std::vector<std::int64_t> shape{grid.height, grid.width, 3};
+    if (grid.charts > 1) shape.insert(shape.begin(), grid.charts);
+    write_npy(dir / "geometry.npy", flat, shape);
+  });
+  if (masked)
+    jobs.emplace_back([&] {
+      std::vector<std::uint8_t> mask(ns);
+      const FloatImage strip = chart_strip(grid, 1, [&](Index s, float* px) { px[0] = ok(s); });
+      for (std::size_t k = 0; k < ns; ++k) mask[k] = strip.data[k] > 0.5f ? 255 : 0;
+      write_png(dir / "mask.png", mask, strip.width, strip.height, 1);
+    });
+  jobs.emplace_back([&] {
+    const std::vector<std::uint8_t> rgb = shade_geometry_image(
+        samples.positions, samples.valid, grid.width, grid.height, grid.charts);
+    write_png(dir / "preview.png", rgb, grid.width * grid.charts, grid.height, 3);
+  });
+  jobs.emplace_back([&] { write_mesh(remesh, dir / "remesh.ply", {.binary = true}); });
+  jobs.emplace_back([&] { write_mesh(remesh, dir / "remesh.obj"); });
+  std::vector<std::exception_ptr> errors(jobs.size());
+  tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t k) {
+    try {
+      jobs[k]();
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& result) {

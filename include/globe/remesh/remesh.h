@@ -50,11 +50,13 @@ std::vector<Vec3> stretch_domain_points(const DomainGrid& grid);
 
 struct RemeshOptions {
   DomainType domain = DomainType::Octahedron;  ///< tetra, octa, cube or flat-octa
-  int n = 128;             ///< tessellation: n + 1 samples per domain edge (1 ≤ n ≤ 4096)
-  DomainMapOptions map;    ///< D → S map (optimized by default)
-  SampleOptions sample;    ///< resampled channels, locator resolution
-  bool metrics = true;     ///< compute PSNR / rms / Hausdorff against the input (costs ~1 s)
-  CompareOptions compare;  ///< samples and seed of the accuracy measurement
+  int n = 128;           ///< tessellation: n + 1 samples per domain edge (1 ≤ n ≤ 4096)
+  DomainMapOptions map;  ///< D → S map (optimized by default)
+  SampleOptions sample;  ///< resampled channels, locator resolution
+  bool metrics = true;   ///< compute PSNR / rms / Hausdorff against the input (~0.3 s, bunny)
+  /// Samples and seed of the accuracy measurement. 250,000 samples per side keep PSNR within
+  /// 0.02 dB of 10^6 samples on the Table 3 models (docs/remesh.md) at a quarter of the cost.
+  CompareOptions compare{.samples = 250'000};
   bool stretch_sm = true;  ///< measure the S → M efficiency of the parametrization
   /// Rotate the parametrization to the orientation that maximizes the D → M stretch efficiency
   /// of this domain and map (remesh/orient.h; ~0.1 s) before sampling. The parametrization is
@@ -103,7 +105,9 @@ struct RemeshResult {
   double seconds_orient = 0.0;    ///< orientation search
   double seconds_sampling = 0.0;  ///< locating and interpolating
   double seconds_remesh = 0.0;    ///< welding + triangulating
-  double seconds_metrics = 0.0;   ///< stretch + PSNR
+  double seconds_stretch = 0.0;   ///< D → M, D → S and S → M stretch (beside the comparison)
+  double seconds_compare = 0.0;   ///< the accuracy measurement (compare_meshes)
+  double seconds_metrics = 0.0;   ///< stretch and accuracy together (wall clock)
   double seconds = 0.0;           ///< total
 };
 
@@ -113,6 +117,12 @@ struct RemeshResult {
 RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> sphere_points,
                                    const RemeshOptions& options = {},
                                    const Progress& progress = {});
+
+/// The accuracy of a remesh: compare_meshes (metrics/compare.h) of the input's real surface
+/// (`mesh` without its hole faces) against result.remesh.mesh. `mesh` must be the mesh that was
+/// remeshed. Throws like compare_meshes.
+CompareResult remesh_accuracy(const Mesh& mesh, const RemeshResult& result,
+                              const CompareOptions& options = {}, const Progress& progress = {});
 
 /// Writes geometry.exr (float32 RGB = XYZ, RGBA with A = mask when some samples are invalid),
 /// geometry.npy (float32 H × W × 3, or 6 × H × W × 3 for the cube), normals.exr, colors.exr /
