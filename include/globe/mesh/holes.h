@@ -33,8 +33,8 @@ namespace globe {
 /// both rims of the slit as neighbours and the remesh bridges the hole (demosthenes 72.8 dB, 2
 /// remesh loops for 1 hole). Measured on the five with-holes models (docs/robustness.md): from
 /// 3e-2 up every hole larger than a grid cell stays an open disk on the sphere (one remesh loop
-/// per hole, no grid cell needs opening), PSNR is 0.05–9.3 dB higher than at 1e-6, and the holes
-/// still cost at most 2.1 % of the samples (weight 1, the cap's fair share: 5.6 %).
+/// per hole), PSNR at the default effort is 0–19 dB higher than at 1e-6, and the holes still
+/// cost at most 2.3 % of the samples (weight 1, the cap's fair share: 5.6 %).
 inline constexpr double kDefaultHoleWeight = 3e-2;
 
 struct HoleFillOptions {
