@@ -23,10 +23,7 @@ struct PieceVertex {
   double w;
 };
 
-struct MeshTriangle {
-  double l01, l12, l20;  // squared edge lengths
-  double area;
-};
+using MeshTriangle = detail::MeshTriangleData;
 
 struct Accumulator {
   double energy = 0.0;
@@ -169,16 +166,10 @@ void integrate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVe
 
 namespace {
 
-FaceStretch face_stretch_impl(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
-                              const Vec3& b, const Vec3& c, const StretchOptions& options,
-                              const FaceMetric* metric, const detail::FaceStretchPlan* plan_in,
+FaceStretch face_stretch_impl(const MeshTriangle& m, const Vec3& a, const Vec3& b, const Vec3& c,
+                              const StretchOptions& options, const FaceMetric* metric,
+                              const detail::FaceStretchPlan* plan_in,
                               detail::FaceStretchPlan* plan_out) {
-  MeshTriangle m;
-  m.l01 = (p1 - p0).squaredNorm();
-  m.l12 = (p2 - p1).squaredNorm();
-  m.l20 = (p0 - p2).squaredNorm();
-  m.area = 0.5 * (p1 - p0).cross(p2 - p0).norm();
-
   const Vec3 n = (b - a).cross(c - a);
   PieceVertex v[3] = {
       {a, Vec3(1, 0, 0), n.dot(a)}, {b, Vec3(0, 1, 0), n.dot(b)}, {c, Vec3(0, 0, 1), n.dot(c)}};
@@ -244,22 +235,37 @@ FaceStretch face_stretch_impl(const Vec3& p0, const Vec3& p1, const Vec3& p2, co
 FaceStretch face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
                          const Vec3& b, const Vec3& c, const StretchOptions& options,
                          const FaceMetric* metric) {
-  return face_stretch_impl(p0, p1, p2, a, b, c, options, metric, nullptr, nullptr);
+  return face_stretch_impl(detail::mesh_triangle(p0, p1, p2), a, b, c, options, metric, nullptr,
+                           nullptr);
 }
 
 namespace detail {
 
-FaceStretch face_stretch_planned(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
-                                 const Vec3& b, const Vec3& c, const StretchOptions& options,
-                                 const FaceMetric* metric, const FaceStretchPlan& plan) {
-  return face_stretch_impl(p0, p1, p2, a, b, c, options, metric, &plan, nullptr);
+MeshTriangleData mesh_triangle(const Vec3& p0, const Vec3& p1, const Vec3& p2) {
+  MeshTriangleData m;
+  m.l01 = (p1 - p0).squaredNorm();
+  m.l12 = (p2 - p1).squaredNorm();
+  m.l20 = (p0 - p2).squaredNorm();
+  m.area = 0.5 * (p1 - p0).cross(p2 - p0).norm();
+  return m;
 }
 
-FaceStretchPlan plan_face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
-                                  const Vec3& b, const Vec3& c, const StretchOptions& options,
+FaceStretch face_stretch(const MeshTriangleData& m, const Vec3& a, const Vec3& b, const Vec3& c,
+                         const StretchOptions& options, const FaceMetric* metric) {
+  return face_stretch_impl(m, a, b, c, options, metric, nullptr, nullptr);
+}
+
+FaceStretch face_stretch_planned(const MeshTriangleData& m, const Vec3& a, const Vec3& b,
+                                 const Vec3& c, const StretchOptions& options,
+                                 const FaceMetric* metric, const FaceStretchPlan& plan) {
+  return face_stretch_impl(m, a, b, c, options, metric, &plan, nullptr);
+}
+
+FaceStretchPlan plan_face_stretch(const MeshTriangleData& m, const Vec3& a, const Vec3& b,
+                                  const Vec3& c, const StretchOptions& options,
                                   const FaceMetric* metric) {
   FaceStretchPlan plan;
-  face_stretch_impl(p0, p1, p2, a, b, c, options, metric, nullptr, &plan);
+  face_stretch_impl(m, a, b, c, options, metric, nullptr, &plan);
   return plan;
 }
 

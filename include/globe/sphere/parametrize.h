@@ -27,7 +27,7 @@ struct SphereParamOptions {
   /// Time/quality trade-off 0..5 (docs/sphere.md). Per level: ring passes after an insertion,
   /// global relaxation every ×growth of #V, all-vertex Newton steps (at most, stopping when the
   /// relative energy decrease falls below the tolerance) per relaxation / final one:
-  ///  0: 0 passes, ×4, 20 @ 1e-3 / 3 @ 1e-3, integration pieces ≤ 0.3
+  ///  0: 1 pass, ×4, 20 @ 1e-3 / 5 @ 1e-3, integration pieces ≤ 0.3
   ///  1: 1 pass, ×4, 30 @ 1e-3 / 10 @ 3e-4, ≤ 0.3
   ///  2 (default): 1 pass, ×4, 30 @ 1e-3 / 30 @ 2e-4, ≤ 0.3
   ///  3: 1 pass, ×2, 30 @ 3e-4 / 60 @ 3e-5, ≤ 0.2

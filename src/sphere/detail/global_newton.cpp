@@ -170,13 +170,12 @@ bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], co
   const double c2 = std::min(
       {(s[1] - s[0]).squaredNorm(), (s[2] - s[1]).squaredNorm(), (s[0] - s[2]).squaredNorm()});
   const double h = 1e-4 * std::sqrt(c2);
-  const FaceStretchPlan plan =
-      plan_face_stretch(p[0], p[1], p[2], s[0], s[1], s[2], stretch, metric);
+  const MeshTriangleData mt = mesh_triangle(p[0], p[1], p[2]);
+  const FaceStretchPlan plan = plan_face_stretch(mt, s[0], s[1], s[2], stretch, metric);
   auto eval = [&](const Vec6& x) {
     Vec3 q[3];
     for (int i = 0; i < 3; ++i) q[i] = (s[i] + x[2 * i] * u[i] + x[2 * i + 1] * w[i]).normalized();
-    return weight *
-           face_stretch_planned(p[0], p[1], p[2], q[0], q[1], q[2], stretch, metric, plan).energy;
+    return weight * face_stretch_planned(mt, q[0], q[1], q[2], stretch, metric, plan).energy;
   };
   const double f0 = eval(Vec6::Zero());
   if (!std::isfinite(f0)) return false;
@@ -223,7 +222,8 @@ bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3],
   const double cross2 = (s[1] - s[0]).cross(s[2] - s[0]).squaredNorm();
   for (int m = 0; m < 3; ++m)  // sin² of the angle opposite edge m
     if (cross2 < 0.1 * c[(m + 1) % 3] * c[(m + 2) % 3]) return false;
-  const FaceStretchPlan plan = plan_face_stretch(p[0], p[1], p[2], s[0], s[1], s[2], stretch);
+  const MeshTriangleData mt = mesh_triangle(p[0], p[1], p[2]);
+  const FaceStretchPlan plan = plan_face_stretch(mt, s[0], s[1], s[2], stretch);
   // Canonical positive triangle with squared chords (c01, c12, c20): q0 = e_x, q1 in the xy
   // plane, q2 above it; written so that no 1 - (1 - ε) cancellation occurs.
   auto energy = [&](double c01, double c12, double c20) {
@@ -234,8 +234,7 @@ bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3],
     if (!(z2sq > 0.0)) return kInf;
     const Vec3 q0(1.0, 0.0, 0.0), q1(1.0 - 0.5 * c01, y1, 0.0),
         q2(1.0 - 0.5 * c20, y2, std::sqrt(z2sq));
-    return weight *
-           face_stretch_planned(p[0], p[1], p[2], q0, q1, q2, stretch, nullptr, plan).energy;
+    return weight * face_stretch_planned(mt, q0, q1, q2, stretch, nullptr, plan).energy;
   };
   double d[3];
   for (int m = 0; m < 3; ++m) d[m] = 2e-4 * std::sqrt(cmin * c[m]);
@@ -303,13 +302,16 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
 
   auto metric = [&](Index f) { return pr.face_metric ? &pr.face_metric[f] : nullptr; };
   std::vector<double> fe(nf);
+  std::vector<MeshTriangleData> mesh_tri(nf);
+  parallel_faces(nf, threads, [&](Index f) {
+    const Face& t = faces[f];
+    mesh_tri[f] = mesh_triangle(pr.positions[t[0]], pr.positions[t[1]], pr.positions[t[2]]);
+  });
   auto total = [&](const Vec3* s) {
     parallel_faces(nf, threads, [&](Index f) {
       const Face& t = faces[f];
-      fe[f] = pr.face_weight[f] * face_stretch(pr.positions[t[0]], pr.positions[t[1]],
-                                               pr.positions[t[2]], s[t[0]], s[t[1]], s[t[2]],
-                                               stretch, metric(f))
-                                      .energy;
+      fe[f] = pr.face_weight[f] *
+              face_stretch(mesh_tri[f], s[t[0]], s[t[1]], s[t[2]], stretch, metric(f)).energy;
     });
     double e = 0.0;
     for (double x : fe) e += x;  // fixed order: independent of the thread count

@@ -21,7 +21,7 @@ void VertexRelaxer::gather(Index v, std::span<const Index> vf, const std::vector
     const Face& t = faces[f];
     int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
     const Index b = t[(k + 1) % 3], c = t[(k + 2) % 3];
-    star_.push_back({positions[v], positions[b], positions[c], sphere[b], sphere[c],
+    star_.push_back({mesh_triangle(positions[v], positions[b], positions[c]), sphere[b], sphere[c],
                      face_weight ? face_weight[f] : 1.0, face_metric ? &face_metric[f] : nullptr});
   }
 }
@@ -29,7 +29,7 @@ void VertexRelaxer::gather(Index v, std::span<const Index> vf, const std::vector
 double VertexRelaxer::energy(const Vec3& p) const {
   double e = 0.0;
   for (const StarFace& s : star_)
-    e += s.weight * face_stretch(s.pv, s.pb, s.pc, p, s.sb, s.sc, stretch_, s.metric).energy;
+    e += s.weight * face_stretch(s.mesh, p, s.sb, s.sc, stretch_, s.metric).energy;
   return std::isfinite(e) ? e : kInf;
 }
 

@@ -12,12 +12,14 @@
 
 #include "globe/core/types.h"
 #include "globe/sphere/optimize.h"
+#include "sphere/detail/stretch_plan.h"
 
 namespace globe::detail {
 
 struct StarFace {
-  Vec3 pv, pb, pc;  // mesh positions (scaled to A_M = 4π): the vertex, then the other two CCW
-  Vec3 sb, sc;      // sphere points of the other two corners
+  MeshTriangleData mesh;  // of the mesh positions (scaled to A_M = 4π): the vertex, then the
+                          // other two CCW
+  Vec3 sb, sc;            // sphere points of the other two corners
   double weight;
   const FaceMetric* metric;  // null = identity (SphereParamOptions::sphere_metric)
 };

@@ -16,12 +16,25 @@ struct FaceStretchPlan {
   int depth[2] = {0, 0};  // uniform subdivision depth of each half (depth[0] if not split)
 };
 
-FaceStretchPlan plan_face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
-                                  const Vec3& b, const Vec3& c, const StretchOptions& options,
+// What face_stretch needs of the mesh triangle (scaled positions p0, p1, p2): computed once per
+// face and reused by the many evaluations of a Hessian, a vertex visit or a line search.
+struct MeshTriangleData {
+  double l01, l12, l20;  // squared edge lengths
+  double area;
+};
+
+MeshTriangleData mesh_triangle(const Vec3& p0, const Vec3& p1, const Vec3& p2);
+
+// face_stretch(p0, p1, p2, a, b, c, ...) with the mesh triangle precomputed (same result).
+FaceStretch face_stretch(const MeshTriangleData& m, const Vec3& a, const Vec3& b, const Vec3& c,
+                         const StretchOptions& options, const FaceMetric* metric = nullptr);
+
+FaceStretchPlan plan_face_stretch(const MeshTriangleData& m, const Vec3& a, const Vec3& b,
+                                  const Vec3& c, const StretchOptions& options,
                                   const FaceMetric* metric = nullptr);
 
-FaceStretch face_stretch_planned(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
-                                 const Vec3& b, const Vec3& c, const StretchOptions& options,
+FaceStretch face_stretch_planned(const MeshTriangleData& m, const Vec3& a, const Vec3& b,
+                                 const Vec3& c, const StretchOptions& options,
                                  const FaceMetric* metric, const FaceStretchPlan& plan);
 
 }  // namespace globe::detail
