@@ -8,6 +8,8 @@
 #include "globe/mesh/shapes.h"
 #include "globe/sphere/optimize.h"
 #include "globe/sphere/stretch.h"
+// Internal fast paths of the optimizer (src/ is private to the library target).
+#include "../../src/sphere/detail/stretch_plan.h"
 
 namespace globe {
 namespace {
@@ -120,6 +122,49 @@ TEST(Stretch, ThinCapHasLargeStretch) {
     EXPECT_GT(e, 2.0 * prev);
     prev = e;
   }
+}
+
+// The optimizer's fast paths: the precomputed mesh triangle agrees bit for bit with
+// face_stretch, and a plan (made from chord lengths, without evaluating the pieces) evaluated
+// where it was made is the adaptive quadrature, or a uniformly finer one where that subdivided.
+TEST(Stretch, PlannedAndPrecomputedEvaluationsMatchFaceStretch) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  StretchOptions o;
+  o.max_piece_chord = 0.1;
+  int unsubdivided = 0, subdivided = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vec3 p0(u(rng), u(rng), u(rng)), p1(u(rng), u(rng), u(rng)), p2(u(rng), u(rng), u(rng));
+    Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng)), c(u(rng), u(rng), u(rng));
+    a.normalize();
+    // Small to large spherical triangles, so that 0 to max_subdivision_levels levels are used.
+    const double size = std::pow(10.0, -2.0 + 2.0 * (trial % 10) / 9.0);
+    b = (a + size * b).normalized();
+    c = (a + size * c).normalized();
+    if (!is_positive_spherical_triangle(a, b, c)) std::swap(b, c);
+    if (!is_positive_spherical_triangle(a, b, c)) continue;
+    const FaceStretch ref = face_stretch(p0, p1, p2, a, b, c, o);
+    const detail::MeshTriangleData m = detail::mesh_triangle(p0, p1, p2);
+    const FaceStretch pre = detail::face_stretch(m, a, b, c, o);
+    const detail::FaceStretchPlan plan = detail::plan_face_stretch(m, a, b, c, o);
+    const FaceStretch planned = detail::face_stretch_planned(m, a, b, c, o, nullptr, plan);
+    EXPECT_EQ(ref.energy, pre.energy);
+    for (int h = 0; h < 2; ++h) {
+      EXPECT_GE(plan.depth[h], 0);
+      EXPECT_LE(plan.depth[h], o.max_subdivision_levels);
+    }
+    if (plan.depth[0] == 0 && plan.depth[1] == 0) {
+      // No subdivision: the plan is the adaptive rule's quadrature itself.
+      EXPECT_EQ(ref.energy, planned.energy) << "trial " << trial << " size " << size;
+      ++unsubdivided;
+    } else {
+      // Uniform to the deepest level the adaptive rule used: at least as fine, nearly equal.
+      EXPECT_NEAR(planned.energy, ref.energy, 0.05 * ref.energy) << "trial " << trial;
+      ++subdivided;
+    }
+  }
+  EXPECT_GT(unsubdivided, 20);
+  EXPECT_GT(subdivided, 20);
 }
 
 TEST(Stretch, RejectsBadInput) {
