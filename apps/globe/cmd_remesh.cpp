@@ -296,7 +296,7 @@ void register_remesh_command(CLI::App& app) {
       ->check(CLI::Range(0, 5));
   sub->add_option("--seed", args->seed, "Random seed (parametrization and metric samples)");
   sub->add_option("--samples", args->samples,
-                  "Samples per side for PSNR (default 250000: within 0.02 dB of 10^6)")
+                  "Samples per side for PSNR (default 500000: within 0.02 dB of 10^6)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 34));
   sub->add_flag("--no-metrics", args->no_metrics, "Skip PSNR/rms/Hausdorff");
   sub->add_flag("--keep-orientation", args->keep_orientation,

@@ -53,10 +53,11 @@ struct RemeshOptions {
   int n = 128;           ///< tessellation: n + 1 samples per domain edge (1 ≤ n ≤ 4096)
   DomainMapOptions map;  ///< D → S map (optimized by default)
   SampleOptions sample;  ///< resampled channels, locator resolution
-  bool metrics = true;   ///< compute PSNR / rms / Hausdorff against the input (~0.3 s, bunny)
-  /// Samples and seed of the accuracy measurement. 250,000 samples per side keep PSNR within
-  /// 0.02 dB of 10^6 samples on the Table 3 models (docs/remesh.md) at a quarter of the cost.
-  CompareOptions compare{.samples = 250'000};
+  bool metrics = true;   ///< compute PSNR / rms / Hausdorff against the input (~0.5 s, bunny)
+  /// Samples and seed of the accuracy measurement. 500,000 samples per side keep PSNR within
+  /// 0.02 dB of 10^6 samples on the Table 3 models (worst of the cells measured: 0.018 dB; 250,000
+  /// gave up to 0.046 dB; docs/remesh.md).
+  CompareOptions compare{.samples = 500'000};
   bool stretch_sm = true;  ///< measure the S → M efficiency of the parametrization
   /// Rotate the parametrization to the orientation that maximizes the D → M stretch efficiency
   /// of this domain and map (remesh/orient.h; ~0.1 s) before sampling. The parametrization is
