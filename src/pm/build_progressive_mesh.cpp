@@ -55,6 +55,20 @@ inline int slot_of(const Face& f, Index v) {
   return f[0] == v ? 0 : (f[1] == v ? 1 : 2);
 }
 
+// Costs are compared after rounding to 16 significant bits (relative 2^-16 = 1.5e-5): collapse
+// costs that are equal in exact arithmetic (mirror-symmetric models) but differ in their last
+// bits then tie and break by vertex id, so the same mesh scaled or translated — which changes
+// only those bits — gets the same progressive mesh (issue 6: the cow x 1e6 had another base
+// tetrahedron). A translation by 1e6 perturbs a unit-size model by 1e-10, so the rounding must
+// be much coarser than float precision (2^-24 still reordered the icosphere's ties); costs
+// within 1.5e-5 of each other are equally good collapses.
+double comparable_cost(double c) {
+  if (!(c > 0.0) || !std::isfinite(c)) return c;
+  int exponent = 0;
+  const double m = std::frexp(c, &exponent);
+  return std::ldexp(std::nearbyint(std::ldexp(m, 16)), exponent - 16);
+}
+
 struct HeapEntry {
   double cost;
   Index vertex;
@@ -165,7 +179,7 @@ class Simplifier {
         recompute(u);
         continue;
       }
-      if (e.cost > top.cost * (1.0 + 1e-12) + 1e-300) {  // stale (cheaper when queued): requeue
+      if (comparable_cost(e.cost) > top.cost) {  // stale (cheaper when queued): requeue
         recompute(u);
         continue;
       }
@@ -376,6 +390,7 @@ class Simplifier {
         ++n_rejected_;
         continue;
       }
+      e.cost = comparable_cost(e.cost);
       if (best_v < 0 || e.cost < best || (e.cost == best && v < best_v)) {
         best = e.cost;
         best_v = v;
@@ -444,6 +459,7 @@ class Simplifier {
         ++n_rejected_;
         continue;
       }
+      ew.cost = comparable_cost(ew.cost);
       if (ew.cost < best_cost_[w] || (ew.cost == best_cost_[w] && v < target_[w])) {
         ++version_[w];
         target_[w] = v;

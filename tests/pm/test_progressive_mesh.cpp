@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "globe/core/error.h"
 #include "globe/mesh/shapes.h"
@@ -190,6 +191,23 @@ TEST(ProgressiveMesh, Deterministic) {
     EXPECT_EQ(a.vsplits[i].vr, b.vsplits[i].vr);
   }
   EXPECT_EQ(a.vertex_to_input, b.vertex_to_input);
+}
+
+// Issue 6: units and placement must not change the result. A mirror-symmetric mesh has collapse
+// costs that are equal in exact arithmetic; scaling by 1e6 or translating by 1e6 changes only
+// their last bits, which used to reorder them (the cow x 1e6 got another base tetrahedron).
+TEST(ProgressiveMesh, ScaledOrTranslatedSymmetricMeshGivesTheSamePm) {
+  Mesh m = shapes::icosphere(3);
+  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y(), 0.5 * p.z()) + Vec3(0.3, 0.1, 0.2);
+  const auto reference = build_progressive_mesh(m).pm;
+  for (const auto& [scale, offset] :
+       {std::pair{1e6, 0.0}, std::pair{1e-6, 0.0}, std::pair{1.0, 1e6}, std::pair{1e6, 1e6}}) {
+    Mesh t = m;
+    for (Vec3& p : t.positions) p = scale * p + Vec3::Constant(offset);
+    const auto pm = build_progressive_mesh(t).pm;
+    EXPECT_EQ(pm.vertex_to_input, reference.vertex_to_input) << scale << " " << offset;
+    EXPECT_EQ(pm.face_to_input, reference.face_to_input) << scale << " " << offset;
+  }
 }
 
 TEST(ProgressiveMesh, RefinerRingsAndFacesAgree) {
