@@ -2,11 +2,11 @@
 // 1e6, or translated by 1e6, should give the same stretch efficiency to 1e-6.
 //
 // Measured state (docs/robustness.md): scaling by a power of two is bit-exact (no absolute
-// epsilon anywhere in PM + parametrization); arbitrary scales and translations change the
-// efficiency by 1e-4..1e-2 because the coarse-to-fine optimizer amplifies ulp-level input
-// perturbations into slightly different local minima. The translation by 1e6 that broke session
-// 1's optimizer (0.031 instead of 0.272) is now tested; the strict 1e-6 requirement stays
-// DISABLED_ until src/sphere converges to a path-independent minimum.
+// epsilon anywhere in PM + parametrization); the progressive mesh is the same under any scale
+// or translation; at the default effort the efficiency still moves by about the final level's
+// stopping tolerance (1e-4) because the optimizer stops where ulp-level differences leave it. The
+// translation by 1e6 that broke session 1's optimizer (0.031 instead of 0.272) is now tested; the
+// strict 1e-6 requirement holds at effort 5 on the knight (KnightAgreesTo1e6AtEffort5).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -104,11 +104,21 @@ TEST(ScaleInvariance, CowScaledBy1e6ConvergesLikeTheOriginal) {
               reference, 3e-3);
 }
 
-// Issue 6's requirement; fails today (spread 4e-3 at effort 0, 8e-4 at effort 2, 4e-5 at effort 5;
-// see docs/robustness.md).
-TEST(ScaleInvariance, DISABLED_KnightAgreesTo1e6) {
+// Issue 6's requirement, at the most thorough effort: the progressive mesh is the same under
+// scaling and translation (costs compared at 16 bits) and the final level converges to 1e-6, so
+// the four copies agree to 6e-10 (measured). At the default effort they agree only to about its
+// final tolerance, 2e-4 (docs/robustness.md).
+TEST(ScaleInvariance, KnightAgreesTo1e6AtEffort5) {
   GLOBE_REQUIRE_SHARED_MODELS();
-  expect_close(read_mesh(test::shared_models_dir() / "knight.obj"), 1e-6);
+  const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
+  SphereParamOptions o;
+  o.effort = 5;
+  o.threads = 1;
+  const double reference = parametrize_sphere(knight, o).stretch_efficiency;
+  for (const Case& c : kIssueCases)
+    EXPECT_NEAR(parametrize_sphere(transformed(knight, c.scale, c.offset), o).stretch_efficiency,
+                reference, 1e-6)
+        << c.what;
 }
 
 }  // namespace
