@@ -178,8 +178,11 @@ TEST(Stretch, HoleFacesAreDownWeighted) {
   m.hole_faces.assign(m.faces.size(), 0);
   m.hole_faces[0] = 1;
   const auto w = stretch_face_weights(m);
-  EXPECT_DOUBLE_EQ(w[0], 1e-6);
+  EXPECT_DOUBLE_EQ(w[0], kDefaultHoleWeight);
   EXPECT_DOUBLE_EQ(w[1], 1.0);
+  StretchOptions o;
+  o.hole_face_weight = 1e-6;  // the paper's example weight
+  EXPECT_DOUBLE_EQ(stretch_face_weights(m, o)[0], 1e-6);
 }
 
 void expect_embedding(const Mesh& m, const std::vector<Vec3>& s) {

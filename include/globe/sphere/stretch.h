@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "globe/core/types.h"
+#include "globe/mesh/holes.h"
 #include "globe/mesh/mesh.h"
 
 namespace globe {
@@ -42,8 +43,9 @@ struct StretchOptions {
   double max_piece_chord = 0.1;
   /// Hard cap on the 1-to-4 subdivision depth per piece (4^levels sub-pieces at most).
   int max_subdivision_levels = 5;
-  /// Energy weight of faces flagged in Mesh::hole_faces (§5: holes may shrink but not vanish).
-  double hole_face_weight = 1e-6;
+  /// Energy weight of faces flagged in Mesh::hole_faces (§5: holes may shrink but not vanish;
+  /// kDefaultHoleWeight = 3e-2, holes.h says why it is not the paper's 1e-6).
+  double hole_face_weight = kDefaultHoleWeight;
   /// Fill StretchResult::face_stretch.
   bool per_face = false;
 };
