@@ -73,15 +73,22 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
   r.seconds_sampling = r.samples.seconds_sampling;
 
   // Hole faces shrink on the sphere (their energy is down-weighted) and may fall between samples;
-  // the remesh would then bridge the hole with triangles far from the surface. A grid cell that
-  // contains the spherical centroid of a hole face but has only valid corners gets its corners
-  // (and their duplicates) invalidated, so the hole stays open in the remesh. Decisions use the
-  // sampled validity only, so they do not depend on the face order.
+  // the remesh would then bridge the hole with triangles far from the surface. A grid cell with
+  // only valid corners whose hole faces (those with their spherical centroid in it) cover at
+  // least one mean cell area gets its corners (and their duplicates) invalidated, so the hole
+  // stays open in the remesh. A smaller hole cannot be represented at this resolution anyway, and
+  // opening its cell loses four real samples (measured: club 80.1 -> 82.4 dB, bunny-scan-holes
+  // 79.1 -> 79.3, bench/RESULTS-holes3.md). Areas are summed in face order: deterministic.
   if (options.open_hole_cells && !mesh.hole_faces.empty()) {
     const DomainGrid& g = r.grid;
     const bool wraps = g.type == DomainType::Tetrahedron;
     const int cells_x = wraps ? g.width : g.width - 1, cells_y = g.height - 1;
     std::vector<std::uint8_t> bad(static_cast<std::size_t>(g.n_unique()), 0);
+    // Hole area per cell, keyed by the cell's first corner sample (unique per cell).
+    std::vector<double> cell_hole_area(static_cast<std::size_t>(g.n_samples()), 0.0);
+    const double n_cells =
+        static_cast<double>(g.charts) * std::max(cells_x, 1) * std::max(cells_y, 1);
+    const double min_area = kFourPi / n_cells;
     for (Index f = 0; f < mesh.n_faces(); ++f) {
       if (!mesh.is_hole_face(f)) continue;
       const Face& t = mesh.faces[f];
@@ -101,7 +108,12 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
       }
       // A cell with an invalid corner already drops its triangles; only cells that would bridge
       // the hole (all corners on real faces) are opened, so the real surface keeps its samples.
-      if (all_valid)
+      if (!all_valid) continue;
+      double& area = cell_hole_area[corner[0]];
+      const bool was_open = area >= min_area;
+      area +=
+          spherical_triangle_area(sphere_points[t[0]], sphere_points[t[1]], sphere_points[t[2]]);
+      if (!was_open && area >= min_area)
         for (Index k : corner) bad[g.unique_id[k]] = 1;
     }
     for (Index k = 0; k < g.n_samples(); ++k)

@@ -68,8 +68,9 @@ struct RemeshOptions {
   /// of D → M instead of S → M by modulating the sphere optimizer's metric with this domain's
   /// D → S map (remesh_param_options). remesh_geometry_image itself ignores it.
   bool modulate_metric = false;
-  /// Inputs with hole faces: also invalidate the corner samples of every grid cell that contains
-  /// the spherical centroid of a hole face while all its corners are on real faces.
+  /// Inputs with hole faces: also invalidate the corner samples of every grid cell whose corners
+  /// are all on real faces while the hole faces with their spherical centroid in it cover at least
+  /// one mean cell area (4π / number of cells).
   /// Down-weighted hole faces shrink on the sphere and can fall between samples; without this the
   /// remesh bridges such holes with long triangles.
   bool open_hole_cells = true;
