@@ -78,7 +78,8 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
   // least one mean cell area gets its corners (and their duplicates) invalidated, so the hole
   // stays open in the remesh. A smaller hole cannot be represented at this resolution anyway, and
   // opening its cell loses four real samples (measured: club 80.1 -> 82.4 dB, bunny-scan-holes
-  // 79.1 -> 79.3, bench/RESULTS-holes3.md). Areas are summed in face order: deterministic.
+  // 79.1 -> 79.3, bench/RESULTS.md, "Meshes with holes, session 3"). Areas are summed in face
+  // order: deterministic.
   if (options.open_hole_cells && !mesh.hole_faces.empty()) {
     const DomainGrid& g = r.grid;
     const bool wraps = g.type == DomainType::Tetrahedron;
