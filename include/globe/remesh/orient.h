@@ -2,8 +2,9 @@
 // sphere parametrization S → M is defined only up to a rotation, and the D → M stretch of the
 // remesh (paper §5, Table 3) depends on how the domain's D → S map sits on it. optimize_orientation
 // searches the rotation R (the remesh samples the parametrization s ↦ R s) that maximizes the
-// D → M stretch efficiency, measured on a coarse tessellation of the same domain (octa n = 24: across
-// rotations it tracks the efficiency at n = 128 up to a near-constant offset; docs/remesh.md).
+// D → M stretch efficiency, measured on a coarse tessellation of the same domain (octa n = 24:
+// across rotations it tracks the efficiency at n = 128 up to a near-constant offset;
+// docs/remesh.md).
 //   R = I; for h = initial_step, h/2, … ≥ final_step: repeat { for each axis k and sign ±:
 //     try exp(±h [e_k]×) R, keep it if the efficiency rises } until no move helps.
 #pragma once
