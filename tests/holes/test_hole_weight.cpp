@@ -12,10 +12,10 @@
 
 #include "globe/mesh/holes.h"
 #include "globe/mesh/io.h"
-#include "globe/mesh/shapes.h"
 #include "globe/sphere/parametrize.h"
 #include "globe/sphere/stretch.h"
 #include "support/fixtures.h"
+#include "support/procedural_bad_meshes.h"
 
 namespace globe {
 namespace {
@@ -69,23 +69,8 @@ HoleOnSphere parametrize_hole(const Mesh& open, double weight, int effort) {
 
 // An elongated ellipsoid (icosphere(3) stretched along x) with an elliptic hole around +z.
 Mesh ellipsoid_with_hole() {
-  const Mesh s = shapes::icosphere(3);
-  Mesh m;
-  std::vector<Index> remap(s.n_vertices(), -1);
-  for (const Face& t : s.faces) {
-    const Vec3 c = (s.positions[t[0]] + s.positions[t[1]] + s.positions[t[2]]).normalized();
-    if (c.z() > 0.6) continue;
-    Face g;
-    for (int k = 0; k < 3; ++k) {
-      if (remap[t[k]] < 0) {
-        remap[t[k]] = m.n_vertices();
-        const Vec3& p = s.positions[t[k]];
-        m.positions.push_back(Vec3(3.0 * p.x(), p.y(), p.z()));
-      }
-      g[k] = remap[t[k]];
-    }
-    m.faces.push_back(g);
-  }
+  Mesh m = test::icosphere_with_holes(3, [](const Vec3& c) { return c.z() > 0.6; });
+  for (Vec3& p : m.positions) p.x() *= 3.0;
   return m;
 }
 

@@ -10,8 +10,8 @@
 
 #include "globe/mesh/holes.h"
 #include "globe/mesh/io.h"
-#include "globe/mesh/shapes.h"
 #include "support/fixtures.h"
+#include "support/procedural_bad_meshes.h"
 
 namespace globe {
 namespace {
@@ -19,23 +19,8 @@ namespace {
 // An icosphere(3) without the faces near +z and near -x: two holes whose long loops make the
 // filler add interior vertices (so PREFIX.ply needs sphere points the input does not have).
 Mesh sphere_with_two_big_holes() {
-  const Mesh s = shapes::icosphere(3);
-  Mesh m;
-  std::vector<Index> remap(s.n_vertices(), -1);
-  for (const Face& t : s.faces) {
-    const Vec3 c = (s.positions[t[0]] + s.positions[t[1]] + s.positions[t[2]]).normalized();
-    if (c.z() > 0.85 || c.x() < -0.9) continue;
-    Face g;
-    for (int k = 0; k < 3; ++k) {
-      if (remap[t[k]] < 0) {
-        remap[t[k]] = m.n_vertices();
-        m.positions.push_back(s.positions[t[k]]);
-      }
-      g[k] = remap[t[k]];
-    }
-    m.faces.push_back(g);
-  }
-  return m;  // no unreferenced vertex: globe param keeps the input's numbering
+  // No unreferenced vertex: globe param keeps the input's numbering.
+  return test::icosphere_with_holes(3, [](const Vec3& c) { return c.z() > 0.85 || c.x() < -0.9; });
 }
 
 // Shell-quoted path (built with append: GCC 12 warns falsely on "'" + std::string + "'").

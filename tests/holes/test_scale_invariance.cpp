@@ -26,9 +26,9 @@ Mesh transformed(const Mesh& in, double scale, const Vec3& offset) {
   return out;
 }
 
-double efficiency(const Mesh& mesh) {
+double efficiency(const Mesh& mesh, int effort = 0) {
   SphereParamOptions o;
-  o.effort = 0;
+  o.effort = effort;
   o.threads = 1;
   return parametrize_sphere(mesh, o).stretch_efficiency;
 }
@@ -97,11 +97,9 @@ TEST(ScaleInvariance, KnightTranslatedBy1e6AgreesWithin5e2) {
 TEST(ScaleInvariance, CowScaledBy1e6ConvergesLikeTheOriginal) {
   GLOBE_REQUIRE_SHARED_MODELS();
   const Mesh cow = read_mesh(test::shared_models_dir() / "cow.obj");
-  SphereParamOptions o;
-  o.threads = 1;
-  const double reference = parametrize_sphere(cow, o).stretch_efficiency;
-  EXPECT_NEAR(parametrize_sphere(transformed(cow, 1e6, Vec3::Zero()), o).stretch_efficiency,
-              reference, 3e-3);
+  const int default_effort = SphereParamOptions{}.effort;
+  EXPECT_NEAR(efficiency(transformed(cow, 1e6, Vec3::Zero()), default_effort),
+              efficiency(cow, default_effort), 3e-3);
 }
 
 // Issue 6's requirement, at the most thorough effort: the progressive mesh is the same under
@@ -111,14 +109,9 @@ TEST(ScaleInvariance, CowScaledBy1e6ConvergesLikeTheOriginal) {
 TEST(ScaleInvariance, KnightAgreesTo1e6AtEffort5) {
   GLOBE_REQUIRE_SHARED_MODELS();
   const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
-  SphereParamOptions o;
-  o.effort = 5;
-  o.threads = 1;
-  const double reference = parametrize_sphere(knight, o).stretch_efficiency;
+  const double reference = efficiency(knight, 5);
   for (const Case& c : kIssueCases)
-    EXPECT_NEAR(parametrize_sphere(transformed(knight, c.scale, c.offset), o).stretch_efficiency,
-                reference, 1e-6)
-        << c.what;
+    EXPECT_NEAR(efficiency(transformed(knight, c.scale, c.offset), 5), reference, 1e-6) << c.what;
 }
 
 }  // namespace

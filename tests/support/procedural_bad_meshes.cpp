@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "globe/mesh/shapes.h"
 
@@ -197,6 +198,25 @@ Mesh sliver_soup_mesh(double min_angle_deg, int valence) {
   }
   mesh.name = "sliver-soup";
   return mesh;
+}
+
+Mesh icosphere_with_holes(int levels, const std::function<bool(const Vec3&)>& cut) {
+  const Mesh s = shapes::icosphere(levels);
+  Mesh m;
+  std::vector<Index> remap(s.n_vertices(), -1);
+  for (const Face& t : s.faces) {
+    if (cut((s.positions[t[0]] + s.positions[t[1]] + s.positions[t[2]]).normalized())) continue;
+    Face g;
+    for (int k = 0; k < 3; ++k) {
+      if (remap[t[k]] < 0) {
+        remap[t[k]] = m.n_vertices();
+        m.positions.push_back(s.positions[t[k]]);
+      }
+      g[k] = remap[t[k]];
+    }
+    m.faces.push_back(g);
+  }
+  return m;
 }
 
 }  // namespace globe::test

@@ -6,6 +6,8 @@
 // them.
 #pragma once
 
+#include <functional>
+
 #include "globe/mesh/mesh.h"
 
 namespace globe::test {
@@ -18,6 +20,9 @@ Index split_edge(Mesh& mesh, Index a, Index b, double t);
 Index split_face(Mesh& mesh, Index f, double wa, double wb, double wc);
 /// Smallest interior angle over all faces, in degrees.
 double smallest_angle_deg(const Mesh& mesh);
+/// Icosphere(levels) without the faces for which `cut(direction of the face's centroid)` is true:
+/// a mesh with holes, vertices renumbered in order of first use (none unreferenced).
+Mesh icosphere_with_holes(int levels, const std::function<bool(const Vec3&)>& cut);
 
 /// Icosphere(levels) with `count` edges split so close to one end that the two new triangles
 /// across it are needles whose smallest angle is `min_angle_deg` (degrees, e.g. 0.01).
