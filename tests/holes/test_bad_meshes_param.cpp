@@ -120,22 +120,9 @@ INSTANTIATE_TEST_SUITE_P(
 
 // A procedural mesh with six filled holes parametrizes to an embedding (hole faces down-weighted).
 TEST(HoleParam, FilledSixHoleSphereIsAnEmbedding) {
-  const Mesh sphere = shapes::icosphere(3);
-  Mesh open;
-  std::vector<Index> remap(sphere.n_vertices(), -1);
-  for (const Face& t : sphere.faces) {
-    const Vec3 c = (sphere.positions[t[0]] + sphere.positions[t[1]] + sphere.positions[t[2]]) / 3.0;
-    if (c.cwiseAbs().maxCoeff() > 0.88 * c.norm()) continue;  // caps around the six axes
-    Face g;
-    for (int k = 0; k < 3; ++k) {
-      if (remap[t[k]] < 0) {
-        remap[t[k]] = open.n_vertices();
-        open.positions.push_back(sphere.positions[t[k]]);
-      }
-      g[k] = remap[t[k]];
-    }
-    open.faces.push_back(g);
-  }
+  // Caps around the six axes.
+  const Mesh open =
+      test::icosphere_with_holes(3, [](const Vec3& c) { return c.cwiseAbs().maxCoeff() > 0.88; });
   const auto filled = fill_holes(open);
   ASSERT_EQ(filled.boundary_loops, 6);
   SphereParamOptions o = fast_options();

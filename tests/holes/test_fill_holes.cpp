@@ -16,30 +16,12 @@
 #include "globe/mesh/shapes.h"
 #include "holes/mesh_checks.h"
 #include "support/fixtures.h"
+#include "support/procedural_bad_meshes.h"
 
 namespace globe {
 namespace {
 
-// Removes the faces for which `drop(face centroid, face)` is true and compacts the vertices.
-Mesh remove_faces(const Mesh& in, const std::function<bool(const Vec3&, const Face&)>& drop) {
-  Mesh out;
-  out.name = in.name + "-open";
-  std::vector<Index> remap(in.n_vertices(), -1);
-  for (const Face& t : in.faces) {
-    const Vec3 c = (in.positions[t[0]] + in.positions[t[1]] + in.positions[t[2]]) / 3.0;
-    if (drop(c, t)) continue;
-    Face g;
-    for (int k = 0; k < 3; ++k) {
-      if (remap[t[k]] < 0) {
-        remap[t[k]] = out.n_vertices();
-        out.positions.push_back(in.positions[t[k]]);
-      }
-      g[k] = remap[t[k]];
-    }
-    out.faces.push_back(g);
-  }
-  return out;
-}
+using test::remove_faces;
 
 double signed_volume(const Mesh& m) {
   double v = 0.0;

@@ -200,23 +200,30 @@ Mesh sliver_soup_mesh(double min_angle_deg, int valence) {
   return mesh;
 }
 
-Mesh icosphere_with_holes(int levels, const std::function<bool(const Vec3&)>& cut) {
-  const Mesh s = shapes::icosphere(levels);
-  Mesh m;
-  std::vector<Index> remap(s.n_vertices(), -1);
-  for (const Face& t : s.faces) {
-    if (cut((s.positions[t[0]] + s.positions[t[1]] + s.positions[t[2]]).normalized())) continue;
+Mesh remove_faces(const Mesh& in, const std::function<bool(const Vec3&, const Face&)>& drop) {
+  Mesh out;
+  out.name = in.name + "-open";
+  std::vector<Index> remap(in.n_vertices(), -1);
+  for (const Face& t : in.faces) {
+    const Vec3 c = (in.positions[t[0]] + in.positions[t[1]] + in.positions[t[2]]) / 3.0;
+    if (drop(c, t)) continue;
     Face g;
     for (int k = 0; k < 3; ++k) {
       if (remap[t[k]] < 0) {
-        remap[t[k]] = m.n_vertices();
-        m.positions.push_back(s.positions[t[k]]);
+        remap[t[k]] = out.n_vertices();
+        out.positions.push_back(in.positions[t[k]]);
       }
       g[k] = remap[t[k]];
     }
-    m.faces.push_back(g);
+    out.faces.push_back(g);
   }
-  return m;
+  return out;
+}
+
+Mesh icosphere_with_holes(int levels, const std::function<bool(const Vec3&)>& cut) {
+  return remove_faces(shapes::icosphere(levels), [&](const Vec3& centroid, const Face&) {
+    return cut(centroid.normalized());
+  });
 }
 
 }  // namespace globe::test

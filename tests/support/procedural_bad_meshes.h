@@ -20,6 +20,9 @@ Index split_edge(Mesh& mesh, Index a, Index b, double t);
 Index split_face(Mesh& mesh, Index f, double wa, double wb, double wc);
 /// Smallest interior angle over all faces, in degrees.
 double smallest_angle_deg(const Mesh& mesh);
+/// `in` without the faces for which `drop(face centroid, face)` is true; vertices renumbered in
+/// order of first use (none unreferenced), so holes appear where faces were dropped.
+Mesh remove_faces(const Mesh& in, const std::function<bool(const Vec3&, const Face&)>& drop);
 /// Icosphere(levels) without the faces for which `cut(direction of the face's centroid)` is true:
 /// a mesh with holes, vertices renumbered in order of first use (none unreferenced).
 Mesh icosphere_with_holes(int levels, const std::function<bool(const Vec3&)>& cut);
