@@ -7,6 +7,8 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -53,6 +55,11 @@ Schedule schedule_for(int effort) {
 // before each level's Newton steps: a few spots that insertion left nearly degenerate would
 // otherwise force every global step to backtrack (bunny: t = 1/8 instead of 1).
 constexpr double kHealDensityFactor = 3.0;
+
+// Insertion batches: #V / kBatchDivisor vsplits (at least 1, at most kMaxBatch) are applied
+// before their queued vertex visits run (see the insertion loop).
+constexpr std::size_t kBatchDivisor = 64;
+constexpr std::size_t kMaxBatch = 1024;
 
 Vec3 tangent_toward(const Vec3& s, const Vec3& q) {
   const Vec3 t = q - q.dot(s) * s;
@@ -170,13 +177,6 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   SphereParamResult r;
   const int visit_iterations = options.newton_iterations > 0 ? options.newton_iterations : 1;
   const FaceMetric* metric_data = nullptr;
-  auto optimize_one = [&](Index v) {
-    relaxer.gather(v, ref.vertex_faces(v), ref.faces(), pos.data(), sph.data(), weight.data(),
-                   metric_data);
-    const auto o = relaxer.optimize(sph[v], visit_iterations);
-    ++r.vertex_visits;
-    if (o.moved) sph[v] = o.point;
-  };
   const int threads = options.threads > 0
                           ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -284,9 +284,95 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   global(1.0, sch.level_newton, sch.level_tolerance);
   double next_global = 4.0 * sch.growth;
   std::vector<Index> nbrs;
+  // Insertion in batches: each vsplit is applied and its new vertex placed in the kernel of its
+  // ring at once (serially, cheap); the vertex visits that follow (new vertex, its ring, new
+  // vertex again) are queued and run at the end of the batch, in the batch's final topology.
+  // The queued visits are scheduled into rounds: a visit goes one round after the latest
+  // earlier visit of any vertex of its closed 1-ring, so visits of one round neither read nor
+  // write each other's vertices, and running a round in parallel gives exactly what running the
+  // queue in order gives — the same map for any thread count.
+  std::vector<Index> queue;
+  std::vector<int> last_round(n_total, -1);
+  std::vector<int> round_of;
+  std::vector<Index> by_round;
+  std::vector<int> round_start;
+  std::vector<std::unique_ptr<detail::VertexRelaxer>> worker_relaxers;
+  const bool parallel_visits = threads > 1 && options.method == VertexOptimizer::Newton;
+  std::optional<tbb::task_arena> arena;
+  if (parallel_visits) {
+    arena.emplace(threads);
+    for (int k = 0; k < threads + 1; ++k)
+      worker_relaxers.push_back(
+          std::make_unique<detail::VertexRelaxer>(stretch, options.method, 4, options.seed));
+  }
+  auto visit_with = [&](detail::VertexRelaxer& rx, Index v) {
+    rx.gather(v, ref.vertex_faces(v), ref.faces(), pos.data(), sph.data(), weight.data(),
+              metric_data);
+    const auto o = rx.optimize(sph[v], visit_iterations);
+    if (o.moved) sph[v] = o.point;
+  };
+  auto run_queue = [&]() {
+    if (queue.empty()) return;
+    const Stopwatch queue_watch;
+    r.vertex_visits += static_cast<std::int64_t>(queue.size());
+    if (!parallel_visits) {
+      for (Index v : queue) visit_with(relaxer, v);
+      queue.clear();
+      r.seconds_insertion += queue_watch.seconds();
+      return;
+    }
+    round_of.resize(queue.size());
+    int n_rounds = 0;
+    for (std::size_t k = 0; k < queue.size(); ++k) {
+      const Index v = queue[k];
+      int rd = last_round[v];
+      for (Index f : ref.vertex_faces(v))
+        for (Index u : ref.faces()[f]) rd = std::max(rd, last_round[u]);
+      ++rd;
+      last_round[v] = rd;
+      round_of[k] = rd;
+      n_rounds = std::max(n_rounds, rd + 1);
+    }
+    round_start.assign(static_cast<std::size_t>(n_rounds) + 1, 0);
+    for (int rd : round_of) ++round_start[rd + 1];
+    for (int k = 0; k < n_rounds; ++k) round_start[k + 1] += round_start[k];
+    by_round.resize(queue.size());
+    {
+      std::vector<int> fill(round_start.begin(), round_start.end() - 1);
+      for (std::size_t k = 0; k < queue.size(); ++k) by_round[fill[round_of[k]]++] = queue[k];
+    }
+    for (Index v : queue) last_round[v] = -1;
+    for (int k = 0; k < n_rounds; ++k) {
+      const int lo = round_start[k], hi = round_start[k + 1];
+      if (hi - lo < 16) {
+        for (int j = lo; j < hi; ++j) visit_with(relaxer, by_round[j]);
+        continue;
+      }
+      arena->execute([&] {
+        tbb::parallel_for(
+            tbb::blocked_range<int>(lo, hi, 8), [&](const tbb::blocked_range<int>& br) {
+              const int slot = std::clamp(tbb::this_task_arena::current_thread_index(), 0, threads);
+              detail::VertexRelaxer& rx = *worker_relaxers[static_cast<std::size_t>(slot)];
+              for (int j = br.begin(); j < br.end(); ++j) visit_with(rx, by_round[j]);
+            });
+      });
+    }
+    queue.clear();
+    r.seconds_insertion += queue_watch.seconds();
+  };
+  // Vsplits per batch: a small fraction of the current vertex count, so few vertices of a batch
+  // are placed next to a not yet optimized neighbour.
+  std::size_t batch_left = 0;
   const std::size_t n_splits = pm.vsplits.size();
   report_progress(progress, "param", 0.0);
   for (std::size_t i = 0; i < n_splits; ++i) {
+    if (batch_left == 0) {
+      run_queue();
+      batch_left = std::clamp<std::size_t>(
+          static_cast<std::size_t>(ref.n_vertices()) / kBatchDivisor, 1, kMaxBatch);
+    }
+    --batch_left;
+    const Stopwatch split_watch;
     ref.refine();
     const Index vt = ref.n_vertices() - 1;
     const Vsplit& vs = pm.vsplits[i];
@@ -301,24 +387,28 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
                             std::to_string(i) + " (please report this mesh)");
     sph[vt] = p;
     update_metric(static_cast<Index>(face_metric.size()));
-    // Optimize the new vertex and its ring.
+    // Queue the new vertex and its ring.
     nbrs.clear();
     for (Index f : ref.vertex_faces(vt))
       for (Index u : ref.faces()[f])
         if (u != vt) nbrs.push_back(u);
     std::sort(nbrs.begin(), nbrs.end());
     nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
-    optimize_one(vt);
+    queue.push_back(vt);
     for (int round = 0; round < sch.local_rounds; ++round) {
-      for (Index u : nbrs) optimize_one(u);
-      optimize_one(vt);
+      for (Index u : nbrs) queue.push_back(u);
+      queue.push_back(vt);
     }
+    r.seconds_insertion += split_watch.seconds();
     if (ref.n_vertices() >= next_global && ref.n_vertices() < n_total) {
+      run_queue();
+      batch_left = 0;
       global(1.0, sch.level_newton, sch.level_tolerance);
       next_global *= sch.growth;
     }
     if ((i & 255) == 0) report_progress(progress, "param", double(i) / double(n_splits));
   }
+  run_queue();
   global(sch.final_threshold, sch.final_newton, sch.final_tolerance);
   report_progress(progress, "param", 1.0);
 

@@ -105,6 +105,7 @@ struct SphereParamResult {
   int global_newton_factorizations = 0;  ///< their sparse Cholesky factorizations
   double seconds_newton_hessians = 0.0;  ///< of seconds_param: face Hessians + assembly
   double seconds_newton_solves = 0.0;    ///< of seconds_param: sparse Cholesky
+  double seconds_insertion = 0.0;  ///< of seconds_param: vsplits, kernel placement, ring visits
   std::vector<SphereParamLevel> levels;  ///< every global relaxation, coarse to fine
   bool converged = true;                 ///< false if a visit cap stopped a pass early
   double seconds_pm = 0.0;               ///< building the progressive mesh

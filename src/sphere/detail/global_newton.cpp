@@ -36,6 +36,26 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using SpMat = Eigen::SparseMatrix<double>;
 
+// Faces per chunk of the Hessian loop (see global_newton).
+constexpr Index kChunk = 16384;
+
+template <class F>
+void parallel_range(Index lo, Index hi, int threads, const F& body) {
+  if (threads <= 1) {
+    for (Index f = lo; f < hi; ++f) body(f);
+    return;
+  }
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<Index>(lo, hi, 512),
+        [&](const tbb::blocked_range<Index>& r) {
+          for (Index f = r.begin(); f < r.end(); ++f) body(f);
+        },
+        tbb::simple_partitioner());
+  });
+}
+
 template <class F>
 void parallel_faces(Index n, int threads, const F& body) {
   if (threads <= 1 || n < 2048) {
@@ -107,11 +127,14 @@ Pattern build_pattern(const std::vector<Face>& faces, Index nf, const std::vecto
     std::sort(lo, hi);
     hi = std::unique(lo, hi);
     hi = std::remove_if(lo, hi, [&](int u) { return var[u] < 0; });
+    // Rows of a column sorted by unknown (var need not follow the vertex order).
+    std::sort(lo, hi, [&](int a, int b) { return var[a] < var[b]; });
     count[v] = static_cast<int>(hi - lo);
   }
-  auto position = [&](Index v, Index u) {  // index of u in v's sorted neighbour list
+  auto position = [&](Index v, Index u) {  // index of u in v's neighbour list (sorted by var)
     const int* lo = nbr.data() + start[v];
-    return static_cast<int>(std::lower_bound(lo, lo + count[v], u) - lo);
+    return static_cast<int>(
+        std::lower_bound(lo, lo + count[v], u, [&](int a, int b) { return var[a] < var[b]; }) - lo);
   };
   Pattern p;
   std::int64_t nnz = 0;
@@ -122,10 +145,12 @@ Pattern build_pattern(const std::vector<Face>& faces, Index nf, const std::vecto
   int* outer = p.matrix.outerIndexPtr();
   int* inner = p.matrix.innerIndexPtr();
   double* values = p.matrix.valuePtr();
+  std::vector<Index> vertex_of(static_cast<std::size_t>(n_unknowns / 2));
+  for (Index v = 0; v < nv; ++v)
+    if (var[v] >= 0) vertex_of[var[v]] = v;
   int at = 0;
-  for (Index v = 0; v < nv; ++v) {
-    const int k = var[v];
-    if (k < 0) continue;
+  for (int k = 0; k < n_unknowns / 2; ++k) {  // columns in unknown order
+    const Index v = vertex_of[k];
     for (int j = 0; j < 2; ++j) {
       outer[2 * k + j] = at;
       for (int q = 0; q < count[v]; ++q) {
@@ -211,7 +236,8 @@ bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], co
 // ∂²c_ij/∂x_ik∂x_jl = -2 t_ik·t_jl (t_i0 = u_i, t_i1 = w_i).
 // H null: the gradient only (6 evaluations).
 bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
-                              double weight, const StretchOptions& stretch, Vec6& g, Mat6* H) {
+                              double weight, const StretchOptions& stretch, Vec6& g, Mat6* H,
+                              bool project) {
   static constexpr int kEdge[3][2] = {{0, 1}, {1, 2}, {2, 0}};
   double c[3];
   for (int m = 0; m < 3; ++m) c[m] = (s[kEdge[m][0]] - s[kEdge[m][1]]).squaredNorm();
@@ -282,7 +308,80 @@ bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3],
       }
     }
   }
-  return true;
+  if (!project) return true;
+  // Projection to positive semi-definite in chord space: the energy depends on x through the
+  // three chords only, so the directions that matter are the row space of J; the other three
+  // (infinitesimal rotations of the triangle, where the energy is flat to first order) are
+  // dropped. With P = Jᵀ M J (M = (J Jᵀ)⁻¹) the orthogonal projector onto that row space,
+  // P Hm P = Jᵀ He' J with He' = M J Hm Jᵀ M, and clamping He'’s three eigenvalues gives a
+  // positive semi-definite Hessian for a 3×3 instead of a 6×6 eigen-decomposition.
+  const Eigen::Matrix3d JJt = J * J.transpose();
+  Eigen::Matrix3d M;
+  bool invertible = false;
+  double det = 0.0;
+  JJt.computeInverseAndDetWithCheck(M, det, invertible);
+  if (!invertible || !(det > 0.0)) return false;
+  const Eigen::Matrix<double, 3, 6> MJ = M * J;
+  Eigen::Matrix3d Hr = MJ * Hm * MJ.transpose();
+  Hr = 0.5 * (Hr + Hr.transpose()).eval();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(Hr);
+  Eigen::Vector3d lam = es.eigenvalues();
+  if (!lam.allFinite()) return false;
+  const double lmax = std::max(lam.cwiseAbs().maxCoeff(), 1e-300);
+  for (int k = 0; k < 3; ++k) lam[k] = std::max(lam[k], 1e-8 * lmax);
+  const Eigen::Matrix<double, 3, 6> VJ = es.eigenvectors().transpose() * J;
+  Hm = VJ.transpose() * lam.asDiagonal() * VJ;
+  return Hm.allFinite();
+}
+
+// Nested-dissection order of the free vertices (METIS through CHOLMOD, on the vertex graph
+// rather than on the 2n×2n matrix: a quarter of the edges). Returns order[k] = the free index
+// placed k-th, or an empty vector if METIS failed. On igea's final level (268k unknowns) the
+// factorization needs 8.4 GFlop instead of AMD's 22 (CHOLMOD's own METIS ordering of the
+// matrix gave the same fill but took 2.5 s to compute).
+std::vector<int> nested_dissection(const std::vector<Face>& faces, Index nf,
+                                   const std::vector<int>& var, int n_free, cholmod_common& cc) {
+  // Upper-triangular pattern (row < column) of the free-vertex adjacency, column by column.
+  std::vector<int> start(static_cast<std::size_t>(n_free) + 1, 0);
+  for (Index f = 0; f < nf; ++f)
+    for (int a = 0; a < 3; ++a) {
+      const int x = var[faces[f][a]], y = var[faces[f][(a + 1) % 3]];
+      if (x >= 0 && y >= 0) ++start[std::max(x, y) + 1];
+    }
+  for (int k = 0; k < n_free; ++k) start[k + 1] += start[k];
+  std::vector<int> rows(static_cast<std::size_t>(start[n_free]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (Index f = 0; f < nf; ++f)
+    for (int a = 0; a < 3; ++a) {
+      const int x = var[faces[f][a]], y = var[faces[f][(a + 1) % 3]];
+      if (x >= 0 && y >= 0) rows[fill[std::max(x, y)]++] = std::min(x, y);
+    }
+  std::vector<int> col(static_cast<std::size_t>(n_free) + 1, 0);
+  int at = 0;
+  for (int k = 0; k < n_free; ++k) {  // sort and deduplicate each column (an edge is in 2 faces)
+    int* lo = rows.data() + start[k];
+    int* hi = rows.data() + start[k + 1];
+    std::sort(lo, hi);
+    hi = std::unique(lo, hi);
+    col[k] = at;
+    for (int* q = lo; q < hi; ++q) rows[at++] = *q;
+  }
+  col[n_free] = at;
+  cholmod_sparse A{};
+  A.nrow = A.ncol = static_cast<std::size_t>(n_free);
+  A.nzmax = static_cast<std::size_t>(std::max(at, 1));
+  A.p = col.data();
+  A.i = rows.data();
+  A.stype = 1;
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_PATTERN;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  std::vector<int> order(static_cast<std::size_t>(n_free));
+  if (!cholmod_metis(&A, nullptr, 0, 1, order.data(), &cc)) return {};
+  return order;
 }
 
 }  // namespace
@@ -299,6 +398,20 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     if (!(pr.fixed && pr.fixed[v])) var[v] = n_free++;
   if (n_free == 0 || options.max_iterations <= 0) return st;
   const int n_unknowns = 2 * n_free;
+  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> cholesky;
+  if (n_free >= options.nested_dissection_vertices) {
+    // Unknowns renumbered in nested-dissection order, factorized in that (natural) order.
+    const std::vector<int> order =
+        nested_dissection(*pr.faces, pr.n_faces, var, n_free, cholesky.cholmod());
+    if (!order.empty()) {
+      std::vector<int> rank(static_cast<std::size_t>(n_free));
+      for (int k = 0; k < n_free; ++k) rank[order[k]] = k;
+      for (Index v = 0; v < nv; ++v)
+        if (var[v] >= 0) var[v] = rank[var[v]];
+      cholesky.cholmod().nmethods = 1;
+      cholesky.cholmod().method[0].ordering = CHOLMOD_NATURAL;
+    }
+  }
 
   auto metric = [&](Index f) { return pr.face_metric ? &pr.face_metric[f] : nullptr; };
   std::vector<double> fe(nf);
@@ -319,12 +432,11 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
   };
 
   std::vector<Vec3> U(nv), W(nv), cand(nv), cand2(nv);
-  std::vector<Vec6> grad(nf);
-  std::vector<Mat6> hess(nf);
+  std::vector<Vec6> grad(std::min<Index>(nf, kChunk));
+  std::vector<Mat6> hess(std::min<Index>(nf, kChunk));
   Eigen::VectorXd G(n_unknowns), D(n_unknowns);
   Pattern pattern = build_pattern(faces, nf, var, n_unknowns);
   SpMat& H = pattern.matrix;
-  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> cholesky;
   // Coarser supernode amalgamation than CHOLMOD's default (nrelax 4/16/48, zrelax 0.8/0.1/0.05):
   // a little more fill, larger dense blocks. Measured on the bunny's final-level system (70k
   // unknowns): 0.34 -> 0.28 s per factorization; igea's (270k): 1.44 -> 1.31 s.
@@ -366,52 +478,69 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
         W[v] = q.cross(U[v]);
       }
     }
-    parallel_faces(nf, threads, [&](Index f) {
-      const Face& t = faces[f];
-      const Vec3 s[3] = {pr.sphere[t[0]], pr.sphere[t[1]], pr.sphere[t[2]]};
-      const Vec3 u[3] = {U[t[0]], U[t[1]], U[t[2]]};
-      const Vec3 w[3] = {W[t[0]], W[t[1]], W[t[2]]};
-      const Vec3 p[3] = {pr.positions[t[0]], pr.positions[t[1]], pr.positions[t[2]]};
-      Vec6 g;
-      Mat6 Hf;
-      Mat6* hp = fresh ? &Hf : nullptr;
-      bool ok = false;
-      if (!pr.face_metric && options.reduced_hessian)
-        ok = face_derivatives_reduced(p, s, u, w, pr.face_weight[f], stretch, g, hp);
-      if (!ok) ok = face_derivatives_full(p, s, u, w, pr.face_weight[f], stretch, metric(f), g, hp);
-      if (!ok) {
-        grad[f].setZero();
-        if (fresh) hess[f].setZero();
-        return;
-      }
-      grad[f] = g;
-      if (!fresh) return;
-      // Projected Newton: clamp the face Hessian's eigenvalues positive.
-      Eigen::SelfAdjointEigenSolver<Mat6> es(Hf);
-      Vec6 lam = es.eigenvalues();
-      const double lmax = std::max(lam.cwiseAbs().maxCoeff(), 1e-300);
-      for (int k = 0; k < 6; ++k) lam[k] = std::max(lam[k], 1e-8 * lmax);
-      hess[f] = es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
-    });
-    // Assembly in face order (deterministic).
+    // Face gradients and Hessians in chunks: computed in parallel into per-face slots of a
+    // chunk-sized buffer, then added in face order (deterministic). A whole-mesh buffer of
+    // 6×6 Hessians was 77 MB at igea's final level, and first-touch page faults are expensive.
     G.setZero();
-    for (Index f = 0; f < nf; ++f) {
-      const Face& t = faces[f];
-      for (int a = 0; a < 3; ++a) {
-        const int va = var[t[a]];
-        if (va < 0) continue;
-        G[2 * va] += grad[f][2 * a];
-        G[2 * va + 1] += grad[f][2 * a + 1];
+    double* values = H.valuePtr();
+    if (fresh) std::fill(values, values + H.nonZeros(), 0.0);
+    for (Index c0 = 0; c0 < nf; c0 += kChunk) {
+      const Index c1 = std::min<Index>(nf, c0 + kChunk);
+      parallel_range(c0, c1, nf >= 2048 ? threads : 1, [&](Index f) {
+        Vec6& gf = grad[f - c0];
+        Mat6& hf = hess[f - c0];
+        const Face& t = faces[f];
+        const Vec3 s[3] = {pr.sphere[t[0]], pr.sphere[t[1]], pr.sphere[t[2]]};
+        const Vec3 u[3] = {U[t[0]], U[t[1]], U[t[2]]};
+        const Vec3 w[3] = {W[t[0]], W[t[1]], W[t[2]]};
+        const Vec3 p[3] = {pr.positions[t[0]], pr.positions[t[1]], pr.positions[t[2]]};
+        Vec6 g;
+        Mat6 Hf;
+        Mat6* hp = fresh ? &Hf : nullptr;
+        bool ok = false;
+        const bool chord_projection = options.chord_space_projection;
+        if (!pr.face_metric && options.reduced_hessian)
+          ok = face_derivatives_reduced(p, s, u, w, pr.face_weight[f], stretch, g, hp,
+                                        chord_projection);
+        if (ok) {
+          gf = g;
+          if (fresh && chord_projection) hf = Hf;  // already projected
+          if (!fresh || chord_projection) return;
+        } else {
+          ok = face_derivatives_full(p, s, u, w, pr.face_weight[f], stretch, metric(f), g, hp);
+        }
+        if (!ok) {
+          gf.setZero();
+          if (fresh) hf.setZero();
+          return;
+        }
+        gf = g;
+        if (!fresh) return;
+        // Projected Newton: clamp the face Hessian's eigenvalues positive.
+        Eigen::SelfAdjointEigenSolver<Mat6> es(Hf);
+        Vec6 lam = es.eigenvalues();
+        const double lmax = std::max(lam.cwiseAbs().maxCoeff(), 1e-300);
+        for (int k = 0; k < 6; ++k) lam[k] = std::max(lam[k], 1e-8 * lmax);
+        hf = es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
+      });
+      // Assembly in face order.
+      for (Index f = c0; f < c1; ++f) {
+        const Face& t = faces[f];
+        const Vec6& gf = grad[f - c0];
+        for (int a = 0; a < 3; ++a) {
+          const int va = var[t[a]];
+          if (va < 0) continue;
+          G[2 * va] += gf[2 * a];
+          G[2 * va + 1] += gf[2 * a + 1];
+        }
+        if (!fresh) continue;
+        const Mat6& hf = hess[f - c0];
+        const int* slot = &pattern.slot[static_cast<std::size_t>(f) * 36];
+        for (int k = 0; k < 36; ++k)
+          if (slot[k] >= 0) values[slot[k]] += hf(k / 6, k % 6);
       }
     }
     if (fresh) {
-      double* values = H.valuePtr();
-      std::fill(values, values + H.nonZeros(), 0.0);
-      for (Index f = 0; f < nf; ++f) {
-        const int* slot = &pattern.slot[static_cast<std::size_t>(f) * 36];
-        for (int k = 0; k < 36; ++k)
-          if (slot[k] >= 0) values[slot[k]] += hess[f](k / 6, k % 6);
-      }
       double dmax = 1e-300;
       for (int i = 0; i < n_unknowns; ++i) dmax = std::max(dmax, values[pattern.diagonal_slot[i]]);
       for (int i = 0; i < n_unknowns; ++i) {

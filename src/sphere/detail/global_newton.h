@@ -36,6 +36,14 @@ struct GlobalNewtonOptions {
   /// Face Hessians from 10 energy evaluations (rotation invariance, see global_newton.cpp)
   /// instead of 28; only without a metric.
   bool reduced_hessian = true;
+  /// With reduced_hessian: project each face Hessian to positive semi-definite in chord space
+  /// (a 3×3 eigen-decomposition, the triangle's rotation directions dropped) instead of
+  /// clamping the eigenvalues of the full 6×6 (global_newton.cpp).
+  bool chord_space_projection = true;
+  /// Systems with at least this many free vertices are factorized in a nested-dissection
+  /// order of the vertex graph (METIS) instead of CHOLMOD's AMD: less fill on surface meshes
+  /// (igea's final level 2.6× fewer flops); below it the ordering costs more than it saves.
+  int nested_dissection_vertices = 8192;
   /// After an accepted full step, try 2, 4, 8 times as long while the energy keeps falling.
   bool extrapolate = true;
   /// Steps in a row (at most) that reuse the last factorization with a new gradient (0 =

@@ -1,0 +1,87 @@
+// The all-vertex projected-Newton step (src/sphere/detail/global_newton.cpp): the variants
+// (nested-dissection or AMD ordering, chord-space or 6×6 Hessian projection) all lower the
+// energy of a radial map of an ellipsoid, keep it an embedding, and reach the same minimum.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "../../src/sphere/detail/global_newton.h"
+#include "globe/mesh/shapes.h"
+#include "globe/sphere/stretch.h"
+
+namespace globe {
+namespace {
+
+struct NewtonRun {
+  detail::GlobalNewtonStats stats;
+  std::vector<Vec3> sphere;
+};
+
+NewtonRun run(const Mesh& m, const detail::GlobalNewtonOptions& o) {
+  const double scale = std::sqrt(kFourPi / surface_area(m));
+  std::vector<Vec3> pos(m.positions.size());
+  NewtonRun r;
+  for (std::size_t v = 0; v < pos.size(); ++v) {
+    pos[v] = scale * m.positions[v];
+    r.sphere.push_back(m.positions[v].normalized());
+  }
+  const std::vector<double> weight(m.faces.size(), 1.0);
+  detail::GlobalNewtonProblem p;
+  p.faces = &m.faces;
+  p.n_faces = m.n_faces();
+  p.n_vertices = m.n_vertices();
+  p.positions = pos.data();
+  p.sphere = r.sphere.data();
+  p.face_weight = weight.data();
+  StretchOptions s;
+  s.max_piece_chord = 0.3;
+  s.max_subdivision_levels = 3;
+  r.stats = detail::global_newton(p, s, o);
+  return r;
+}
+
+TEST(GlobalNewton, OrderingsAndProjectionsReachTheSameMinimum) {
+  Mesh m = shapes::icosphere(4);  // 2562 vertices
+  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y() + 0.3 * p.x() * p.x(), 0.7 * p.z());
+  detail::GlobalNewtonOptions base;
+  base.max_iterations = 30;
+  base.relative_tolerance = 1e-7;
+  base.threads = 2;
+  base.nested_dissection_vertices = 1 << 30;  // AMD
+  detail::GlobalNewtonOptions nd = base;
+  nd.nested_dissection_vertices = 1;
+  detail::GlobalNewtonOptions full = base;
+  full.chord_space_projection = false;
+  const NewtonRun a = run(m, base), b = run(m, nd), c = run(m, full);
+  for (const NewtonRun* r : {&a, &b, &c}) {
+    EXPECT_LT(r->stats.energy_after, 0.9 * r->stats.energy_before);
+    EXPECT_GE(r->stats.factorizations, 2);
+    double area = 0.0;
+    for (const Face& f : m.faces) {
+      const Vec3 &x = r->sphere[f[0]], &y = r->sphere[f[1]], &z = r->sphere[f[2]];
+      ASSERT_TRUE(is_positive_spherical_triangle(x, y, z, 0.0));
+      area += spherical_triangle_area(x, y, z);
+    }
+    EXPECT_NEAR(area, kFourPi, 1e-6 * kFourPi);
+  }
+  EXPECT_NEAR(a.stats.energy_after, b.stats.energy_after, 1e-6 * a.stats.energy_after);
+  EXPECT_NEAR(a.stats.energy_after, c.stats.energy_after, 1e-5 * a.stats.energy_after);
+}
+
+TEST(GlobalNewton, NestedDissectionIsThreadIndependent) {
+  Mesh m = shapes::icosphere(4);
+  for (Vec3& p : m.positions) p = Vec3(1.5 * p.x(), p.y(), p.z() + 0.2 * p.y() * p.y());
+  detail::GlobalNewtonOptions o;
+  o.max_iterations = 5;
+  o.nested_dissection_vertices = 1;
+  o.threads = 1;
+  const NewtonRun a = run(m, o);
+  o.threads = 2;
+  const NewtonRun b = run(m, o);
+  ASSERT_EQ(a.sphere.size(), b.sphere.size());
+  for (std::size_t v = 0; v < a.sphere.size(); ++v) ASSERT_EQ(a.sphere[v], b.sphere[v]) << v;
+}
+
+}  // namespace
+}  // namespace globe
