@@ -1,7 +1,8 @@
 // `globe lod DIR -o LODDIR [--json] [--quiet]`: level of detail from a geometry image (paper §6,
 // remesh/lod.h). Reads DIR/report.json (domain, n — a power of two) and DIR/geometry.exr (and
-// normals.exr when present), subsamples by 2 down to n = 1 and writes LODDIR/n<m>/ (the
-// geometry-image files and remesh.ply / remesh.obj of every level) plus LODDIR/lod.json.
+// normals.exr when present; diagonals.npy for the centre split), subsamples by 2 down to n = 1 and
+// writes LODDIR/n<m>/ (the geometry-image files and remesh.ply / remesh.obj of every level) plus
+// LODDIR/lod.json.
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -64,13 +65,29 @@ void run_lod(const LodArgs& a) {
   unstrip(read_exr(dir / "geometry.exr"), grid, positions, &valid, (dir / "geometry.exr").string());
   if (std::filesystem::exists(dir / "normals.exr"))
     unstrip(read_exr(dir / "normals.exr"), grid, normals, nullptr, (dir / "normals.exr").string());
+  // The remesh's cell split (report.json "split"; older reports: the domain's). With the centre
+  // rule, level n takes its diagonals from diagonals.npy, the coarser levels from the image.
+  BuildRemeshOptions bo;
+  if (rep.contains("split")) bo.split = parse_cell_split(rep["split"].get<std::string>());
+  std::vector<std::uint8_t> diagonals;
+  if (bo.split == CellSplit::CenterSample && std::filesystem::exists(dir / "diagonals.npy")) {
+    std::vector<std::int64_t> shape;
+    const std::vector<float> d = read_npy(dir / "diagonals.npy", shape);
+    if (d.size() != grid_cells(grid).size())
+      throw_invalid_input((dir / "diagonals.npy").string() + ": " + std::to_string(d.size()) +
+                          " cells, but the report's domain and n have " +
+                          std::to_string(grid_cells(grid).size()));
+    for (float v : d) diagonals.push_back(v > 0.5f ? 1 : 0);
+    bo.cell_diagonal_02 = diagonals;
+  }
   // Levels first: a non-power-of-two n fails here, before any progress line is printed.
-  const std::vector<LodLevel> levels = geometry_image_lod(grid, positions, valid, normals);
+  const std::vector<LodLevel> levels = geometry_image_lod(grid, positions, valid, normals, bo);
   const Progress progress = make_progress_printer(a.common.quiet);
   report_progress(progress, "lod", 0.0);
   nlohmann::json out;
   out["input"] = a.input;
   out["domain"] = domain_name(type);
+  out["split"] = cell_split_name(bo.split);
   out["levels"] = nlohmann::json::array();
   const std::filesystem::path od(a.output);
   for (std::size_t k = 0; k < levels.size(); ++k) {

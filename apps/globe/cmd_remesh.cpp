@@ -34,12 +34,15 @@ struct RemeshArgs {
   std::string output;
   std::string map = "optimized";
   std::string param;
+  std::string save_param;
   bool modulate_metric = false;
   int effort = 2;
   std::uint64_t seed = 1;
   std::int64_t samples = RemeshOptions{}.compare.samples;
   bool no_metrics = false;
   bool keep_orientation = false;
+  int orient_starts = OrientOptions{}.starts;
+  std::string split = cell_split_name(RemeshOptions{}.split);
   PipelineFlags pipeline;
   CommonFlags common;
 };
@@ -77,6 +80,27 @@ std::vector<Vec3> read_param_points(const std::string& path, Mesh* mesh_out) {
   return s;
 }
 
+// PREFIX.ply as `globe param` writes it (the closed mesh in the input's numbering, per-vertex
+// sx sy sz), so that a parametrization made here (e.g. with --modulate-metric) can be remeshed
+// again with --param.
+void save_param_ply(std::string prefix, const Mesh& raw, const PipelineInput& pin,
+                    const std::vector<Vec3>& sphere) {
+  if (prefix.size() < 4 || prefix.substr(prefix.size() - 4) != ".ply") prefix += ".ply";
+  std::vector<Index> to_output;
+  const Mesh out = closed_mesh_in_output_numbering(raw, pin, &to_output);
+  std::vector<double> sx(out.positions.size()), sy(sx.size()), sz(sx.size());
+  for (std::size_t v = 0; v < to_output.size(); ++v) {
+    const auto w = static_cast<std::size_t>(to_output[v]);
+    sx[w] = sphere[v].x();
+    sy[w] = sphere[v].y();
+    sz[w] = sphere[v].z();
+  }
+  WriteOptions wo;
+  wo.binary = true;
+  wo.vertex_properties = {{"sx", sx}, {"sy", sy}, {"sz", sz}};
+  write_mesh(out, prefix, wo);
+}
+
 void run_remesh(const RemeshArgs& a) {
   Stopwatch total, watch;
   const DomainType type = parse_domain_type(a.domain);
@@ -87,6 +111,8 @@ void run_remesh(const RemeshArgs& a) {
   const bool metrics = !a.no_metrics;
   o.metrics = false;  // measured below, while the files are written
   o.optimize_orientation = !a.keep_orientation;
+  o.orient.starts = a.orient_starts;
+  o.split = parse_cell_split(a.split);
   o.compare.samples = a.samples;
   o.compare.seed = a.seed;
   const Progress progress = make_progress_printer(a.common.quiet);
@@ -157,6 +183,7 @@ void run_remesh(const RemeshArgs& a) {
     sphere = pr.sphere_points;
     seconds_param = pr.seconds_total;
     stretch_sm_param = pr.stretch_efficiency;
+    if (!a.save_param.empty()) save_param_ply(a.save_param, raw, pin, sphere);
   }
   const double seconds_read = watch.seconds() - seconds_param;
 
@@ -226,8 +253,11 @@ void run_remesh(const RemeshArgs& a) {
                         {"coarse_n", ot.n},
                         {"coarse_efficiency_dm_before", ot.efficiency_before},
                         {"coarse_efficiency_dm_after", ot.efficiency_after},
-                        {"evaluations", ot.evaluations}};
+                        {"evaluations", ot.evaluations},
+                        {"starts", o.orient.starts},
+                        {"start", ot.start}};
   }
+  j["split"] = cell_split_name(o.split);
   if (o.metrics) {
     auto num = [](double v) {
       return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
@@ -289,6 +319,9 @@ void register_remesh_command(CLI::App& app) {
                   "area, subdivision");
   sub->add_option("--param", args->param,
                   "Existing parametrization PREFIX.ply from `globe param` (skips parametrizing)");
+  sub->add_option("--save-param", args->save_param,
+                  "Also write the parametrization made here to PREFIX.ply (as `globe param` does; "
+                  "reuse it with --param)");
   sub->add_flag("--modulate-metric", args->modulate_metric,
                 "Beyond the paper: parametrize minimizing the stretch of D->M (the sphere metric "
                 "modulated by the domain map) instead of S->M; ignored with --param");
@@ -302,6 +335,14 @@ void register_remesh_command(CLI::App& app) {
   sub->add_flag("--keep-orientation", args->keep_orientation,
                 "Sample the parametrization as given instead of rotating it to the orientation "
                 "that maximizes the D->M stretch efficiency");
+  sub->add_option("--orient-starts", args->orient_starts,
+                  "Starts of the orientation search (the given frame, then fixed spread "
+                  "rotations; the best is kept)")
+      ->check(CLI::Range(1, 1000));
+  sub->add_option("--split", args->split,
+                  "How grid cells inside a domain face are split: domain (tetra/octa: the "
+                  "domain's pattern; cube: shorter), shorter (shorter diagonal on the surface), "
+                  "center (the diagonal closest to the surface at the cell centre)");
   add_pipeline_flags(sub, args->pipeline);
   add_common_flags(sub, args->common);
   sub->callback([args] { run_remesh(*args); });

@@ -4,6 +4,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <cstdlib>
+
 #include "globe/core/error.h"
 
 namespace globe {
@@ -84,6 +86,50 @@ std::vector<Face> triangulate_quads(const DomainGrid& grid,
     }
   }
   return tris;
+}
+
+std::vector<GridCell> grid_cells(const DomainGrid& grid) {
+  const bool wraps = grid.type == DomainType::Tetrahedron;
+  const int cells_x = wraps ? grid.width : grid.width - 1, cells_y = grid.height - 1;
+  const int n = grid.n;
+  std::vector<GridCell> cells;
+  cells.reserve(static_cast<std::size_t>(grid.charts) * cells_x * cells_y);
+  for (int c = 0; c < grid.charts; ++c)
+    for (int j = 0; j < cells_y; ++j)
+      for (int i = 0; i < cells_x; ++i) {
+        GridCell cell;
+        const int i1 = wraps ? (i + 1) % grid.width : i + 1;
+        cell.corners = {grid.index(c, i, j), grid.index(c, i1, j), grid.index(c, i1, j + 1),
+                        grid.index(c, i, j + 1)};
+        switch (grid.type) {
+          case DomainType::Tetrahedron:
+            // Face edges of the unfolding: the columns 0, n (grid lines) and the anti-diagonals
+            // (i mod n) + j = n, which the 1–3 diagonal of the cells with (i mod n) + j = n − 1
+            // follows.
+            cell.inside_face = (i % n) + j != n - 1;
+            cell.default_diagonal_02 = false;
+            break;
+          case DomainType::Octahedron:
+          case DomainType::FlatOctahedron: {
+            // Octahedron face edges: the lines i = n, j = n (grid lines) and the diamond
+            // |x| + |y| = n around the centre, followed by the default diagonal of the cells
+            // centred on it. The flat octahedron's domain is the square: every cell is inside it,
+            // except at n = 1, where the four 0–2 diagonals would all join the two poles.
+            const int cx2 = 2 * i + 1 - 2 * n, cy2 = 2 * j + 1 - 2 * n;  // twice the centre
+            cell.inside_face = grid.type == DomainType::FlatOctahedron
+                                   ? n > 1
+                                   : std::abs(cx2) + std::abs(cy2) != 2 * n;
+            cell.default_diagonal_02 = (cx2 < 0) != (cy2 < 0);
+            break;
+          }
+          case DomainType::Cube:
+            cell.inside_face = true;
+            cell.default_diagonal_02 = (2 * i + 1 - n) * (2 * j + 1 - n) > 0;
+            break;
+        }
+        cells.push_back(cell);
+      }
+  return cells;
 }
 
 std::vector<Face> grid_triangles(const DomainGrid& grid, const std::vector<Vec3>& positions) {

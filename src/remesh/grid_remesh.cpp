@@ -8,7 +8,27 @@
 // implementation being linked in.
 namespace globe {
 
-GridRemesh build_remesh(const DomainGrid& grid, const SurfaceSamples& samples) {
+CellSplit parse_cell_split(std::string_view name) {
+  if (name == "domain") return CellSplit::Domain;
+  if (name == "shorter" || name == "shorter-diagonal") return CellSplit::ShorterDiagonal;
+  if (name == "center" || name == "center-sample") return CellSplit::CenterSample;
+  throw_invalid_input("unknown cell split '" + std::string(name) +
+                      "'; use domain, shorter or center");
+}
+
+std::string cell_split_name(CellSplit split) {
+  switch (split) {
+    case CellSplit::ShorterDiagonal:
+      return "shorter";
+    case CellSplit::CenterSample:
+      return "center";
+    default:
+      return "domain";
+  }
+}
+
+GridRemesh build_remesh(const DomainGrid& grid, const SurfaceSamples& samples,
+                        const BuildRemeshOptions& options) {
   const Index ns = grid.n_samples();
   if (static_cast<Index>(samples.positions.size()) != ns ||
       static_cast<Index>(grid.unique_id.size()) != ns)
@@ -17,28 +37,56 @@ GridRemesh build_remesh(const DomainGrid& grid, const SurfaceSamples& samples) {
   auto valid = [&](Index s) { return samples.valid.empty() || samples.valid[s] != 0; };
   const auto& P = samples.positions;
 
-  std::vector<Face> faces = grid.triangles;
-  faces.reserve(grid.triangles.size() + 2 * grid.quads.size());
-  // Flat octahedron at n = 1: the four quads' 0–2 diagonals all join the two poles (the same
-  // edge after welding), so only the flat faces' own edges give a manifold.
-  const bool fixed = grid.type == DomainType::FlatOctahedron && grid.n == 1;
-  if (fixed) {
-    const std::vector<Face> t = triangulate_quads(grid);
-    faces.insert(faces.end(), t.begin(), t.end());
-  }
-  for (const Quad& q : grid.quads) {
-    if (fixed) break;
-    // Split along the diagonal that is shorter on the sampled surface (the paper's heuristic).
-    if ((P[q[0]] - P[q[2]]).squaredNorm() <= (P[q[1]] - P[q[3]]).squaredNorm()) {
-      faces.push_back({q[0], q[1], q[2]});
-      faces.push_back({q[0], q[2], q[3]});
-    } else {
-      faces.push_back({q[0], q[1], q[3]});
-      faces.push_back({q[1], q[2], q[3]});
+  const bool quads = !grid.quads.empty();
+  const bool given = !options.cell_diagonal_02.empty();
+  const bool per_cell = quads || given || options.split != CellSplit::Domain;
+  std::vector<GridCell> cells;
+  if (per_cell) cells = grid_cells(grid);
+  const bool centers = options.split == CellSplit::CenterSample && !options.cell_centers.empty();
+  if (given && options.cell_diagonal_02.size() != cells.size())
+    throw_invalid_input("build_remesh: " + std::to_string(options.cell_diagonal_02.size()) +
+                        " cell diagonals for a grid of " + std::to_string(cells.size()) + " cells");
+  if (centers &&
+      (options.cell_centers.size() != cells.size() ||
+       (!options.cell_center_valid.empty() && options.cell_center_valid.size() != cells.size())))
+    throw_invalid_input("build_remesh: " + std::to_string(options.cell_centers.size()) +
+                        " cell centres for a grid of " + std::to_string(cells.size()) + " cells");
+
+  std::vector<Face> faces;
+  std::vector<std::uint8_t> diagonals;
+  if (per_cell) diagonals.resize(cells.size());
+  if (!per_cell) {
+    faces = grid.triangles;
+  } else {
+    faces.reserve(2 * cells.size());
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      const GridCell& cell = cells[k];
+      const Quad& q = cell.corners;
+      bool d02 = cell.default_diagonal_02;
+      if (cell.inside_face) {
+        // Split along the diagonal that is shorter on the sampled surface (the paper's heuristic
+        // for the cube), or whose midpoint is closer to the surface at the cell's centre.
+        d02 = (P[q[0]] - P[q[2]]).squaredNorm() <= (P[q[1]] - P[q[3]]).squaredNorm();
+        if (centers && (options.cell_center_valid.empty() || options.cell_center_valid[k])) {
+          const Vec3& c = options.cell_centers[k];
+          d02 = (0.5 * (P[q[0]] + P[q[2]]) - c).squaredNorm() <=
+                (0.5 * (P[q[1]] + P[q[3]]) - c).squaredNorm();
+        }
+        if (given) d02 = options.cell_diagonal_02[k] != 0;
+      }
+      diagonals[k] = d02 ? 1 : 0;
+      if (d02) {
+        faces.push_back({q[0], q[1], q[2]});
+        faces.push_back({q[0], q[2], q[3]});
+      } else {
+        faces.push_back({q[0], q[1], q[3]});
+        faces.push_back({q[1], q[2], q[3]});
+      }
     }
   }
 
   GridRemesh out;
+  out.cell_diagonal_02 = std::move(diagonals);
   Index max_id = 0;
   for (Index id : grid.unique_id) max_id = std::max(max_id, id);
   std::vector<Index> id_to_vertex(static_cast<std::size_t>(max_id) + 1, -2);  // -2: unused

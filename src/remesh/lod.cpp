@@ -8,7 +8,8 @@ namespace globe {
 
 std::vector<LodLevel> geometry_image_lod(const DomainGrid& grid, std::span<const Vec3> positions,
                                          std::span<const std::uint8_t> valid,
-                                         std::span<const Vec3> normals) {
+                                         std::span<const Vec3> normals,
+                                         const BuildRemeshOptions& options) {
   const int n = grid.n;
   if (n < 1 || (n & (n - 1)) != 0)
     throw_invalid_input("lod: n = " + std::to_string(n) +
@@ -37,7 +38,36 @@ std::vector<LodLevel> geometry_image_lod(const DomainGrid& grid, std::span<const
           if (!valid.empty()) level.samples.valid[s] = valid[fine];
           if (!normals.empty()) level.samples.normals[s] = normals[fine];
         }
-    level.remesh = build_remesh(level.grid, level.samples);
+    BuildRemeshOptions bo{.split = options.split};
+    std::vector<Vec3> centers;
+    std::vector<std::uint8_t> center_valid;
+    if (stride == 1) {
+      bo.cell_centers = options.cell_centers;
+      bo.cell_center_valid = options.cell_center_valid;
+      bo.cell_diagonal_02 = options.cell_diagonal_02;
+    } else if (options.split == CellSplit::CenterSample) {
+      // The centre of a level-m cell (i, j) is the fine sample (stride·i + stride/2, …): the
+      // unfolding is linear inside each domain face, and only cells inside a face use it.
+      const std::vector<GridCell> cells = grid_cells(level.grid);
+      centers.assign(cells.size(), Vec3::Zero());
+      center_valid.assign(cells.size(), 0);
+      const bool wraps = grid.type == DomainType::Tetrahedron;
+      const int cells_x = wraps ? level.grid.width : level.grid.width - 1,
+                cells_y = level.grid.height - 1;
+      for (std::size_t k = 0; k < cells.size(); ++k) {
+        if (!cells[k].inside_face) continue;
+        const int i = static_cast<int>(k % cells_x), j = static_cast<int>((k / cells_x) % cells_y),
+                  c = static_cast<int>(k / (static_cast<std::size_t>(cells_x) * cells_y));
+        int fi = stride * i + stride / 2;
+        if (wraps) fi %= grid.width;
+        const Index fine = grid.index(c, fi, stride * j + stride / 2);
+        centers[k] = positions[fine];
+        center_valid[k] = valid.empty() ? 1 : valid[fine];
+      }
+      bo.cell_centers = centers;
+      bo.cell_center_valid = center_valid;
+    }
+    level.remesh = build_remesh(level.grid, level.samples, bo);
     levels.push_back(std::move(level));
   }
   return levels;

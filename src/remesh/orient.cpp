@@ -6,7 +6,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "globe/core/error.h"
@@ -31,6 +33,31 @@ int default_coarse_n(DomainType type) {
 
 }  // namespace
 
+std::vector<Mat3> orientation_starts(int count) {
+  if (count < 1) throw_invalid_input("orientation_starts: need at least 1 start");
+  std::vector<Mat3> out;
+  out.reserve(count);
+  out.push_back(Mat3::Identity());
+  // Shoemake's uniform random rotations from a fixed splitmix64 stream: deterministic, spread
+  // over SO(3), independent of the mesh.
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  auto next = [&state] {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) * 0x1.0p-53;
+  };
+  while (static_cast<int>(out.size()) < count) {
+    const double u1 = next(), u2 = next(), u3 = next();
+    const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+    const Eigen::Quaterniond q(a * std::sin(2 * kPi * u2), a * std::cos(2 * kPi * u2),
+                               b * std::sin(2 * kPi * u3), b * std::cos(2 * kPi * u3));
+    out.push_back(q.normalized().toRotationMatrix());
+  }
+  return out;
+}
+
 OrientResult optimize_orientation(const Mesh& mesh, std::span<const Vec3> sphere_points,
                                   const SphereLocator& locator, const DomainMap& map,
                                   const OrientOptions& options) {
@@ -39,10 +66,11 @@ OrientResult optimize_orientation(const Mesh& mesh, std::span<const Vec3> sphere
                         " sphere points for a mesh of " + std::to_string(mesh.n_vertices()) +
                         " vertices; pass the parametrization of this mesh");
   if (options.n < 0 || options.n > 1024 || !(options.final_step > 0.0) ||
-      !(options.initial_step >= options.final_step) || options.max_evaluations < 1)
+      !(options.initial_step >= options.final_step) || options.max_evaluations < 1 ||
+      options.starts < 1 || options.starts > 1000)
     throw_invalid_input(
         "optimize_orientation: need 0 <= n <= 1024, 0 < final_step <= initial_step and "
-        "max_evaluations >= 1");
+        "max_evaluations >= 1, 1 <= starts <= 1000");
   Stopwatch watch;
   OrientResult r;
   r.n = options.n > 0 ? options.n : default_coarse_n(map.type());
@@ -71,29 +99,51 @@ OrientResult optimize_orientation(const Mesh& mesh, std::span<const Vec3> sphere
     return stretch_efficiency_dm(domain, positions, grid_triangles(grid, positions)).efficiency;
   };
 
-  Mat3 best_R = Mat3::Identity();
-  double best = efficiency(best_R);
-  r.efficiency_before = best;
-  for (double h = options.initial_step; h >= options.final_step * (1.0 - 1e-12); h *= 0.5) {
-    bool moved = true;
-    while (moved && r.evaluations < options.max_evaluations) {
-      moved = false;
-      for (int k = 0; k < 3 && r.evaluations < options.max_evaluations; ++k)
-        for (double sign : {1.0, -1.0}) {
-          if (r.evaluations >= options.max_evaluations) break;
-          const Mat3 R = Eigen::AngleAxisd(sign * h, Vec3::Unit(k)).toRotationMatrix() * best_R;
-          const double e = efficiency(R);
-          // A sweep: the remaining moves start from the improved rotation. Gains below 1e-9
-          // (relative) are rounding; ignoring them keeps the search the same for a scaled or
-          // translated copy of the input.
-          if (e > best * (1.0 + 1e-9)) {
-            best = e;
-            best_R = R;
-            moved = true;
+  // The pattern search from one start rotation R0; returns its best rotation and efficiency.
+  auto pattern_search = [&](const Mat3& R0, double e0, int budget) {
+    Mat3 best_R = R0;
+    double best = e0;
+    int used = 0;
+    for (double h = options.initial_step; h >= options.final_step * (1.0 - 1e-12); h *= 0.5) {
+      bool moved = true;
+      while (moved && used < budget) {
+        moved = false;
+        for (int k = 0; k < 3 && used < budget; ++k)
+          for (double sign : {1.0, -1.0}) {
+            if (used >= budget) break;
+            const Mat3 R = Eigen::AngleAxisd(sign * h, Vec3::Unit(k)).toRotationMatrix() * best_R;
+            const double e = efficiency(R);
+            ++used;
+            // A sweep: the remaining moves start from the improved rotation. Gains below 1e-9
+            // (relative) are rounding; ignoring them keeps the search the same for a scaled or
+            // translated copy of the input.
+            if (e > best * (1.0 + 1e-9)) {
+              best = e;
+              best_R = R;
+              moved = true;
+            }
           }
-        }
+      }
+      if (used >= budget) break;
     }
-    if (r.evaluations >= options.max_evaluations) break;
+    return std::pair<Mat3, double>(best_R, best);
+  };
+
+  const double e_identity = efficiency(Mat3::Identity());
+  r.efficiency_before = e_identity;
+  auto [best_R, best] = pattern_search(Mat3::Identity(), e_identity, options.max_evaluations - 1);
+  r.start = 0;
+  // Further starts (multi-start): a fixed, spread set of rotations; each is searched like the
+  // first, and a start replaces the best only if it is better by more than rounding.
+  const std::vector<Mat3> starts = orientation_starts(options.starts);
+  for (int k = 1; k < static_cast<int>(starts.size()); ++k) {
+    const double e0 = efficiency(starts[k]);
+    auto [R, e] = pattern_search(starts[k], e0, options.max_evaluations - 1);
+    if (e > best * (1.0 + 1e-9)) {
+      best = e;
+      best_R = R;
+      r.start = k;
+    }
   }
   // Re-orthonormalize (products of many small rotations drift by rounding).
   const Eigen::Quaterniond q(best_R);

@@ -126,7 +126,32 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
   }
 
   watch.reset();
-  r.remesh = build_remesh(r.grid, r.samples);
+  BuildRemeshOptions bo{.split = options.split};
+  if (options.split == CellSplit::CenterSample) {
+    // One more surface sample per cell inside a domain face: the centre of the cell on the
+    // domain (the midpoint of its default diagonal's domain points), mapped like the grid.
+    const std::vector<GridCell> cells = grid_cells(r.grid);
+    const Mat3 Rt = r.orientation.rotation.transpose();
+    std::vector<Vec3> queries(cells.size(), Vec3::UnitZ());
+    tbb::parallel_for(std::size_t{0}, cells.size(), [&](std::size_t k) {
+      const GridCell& c = cells[k];
+      if (!c.inside_face) return;
+      const Index a = c.corners[c.default_diagonal_02 ? 0 : 1],
+                  b = c.corners[c.default_diagonal_02 ? 2 : 3];
+      queries[k] = Rt * map.to_sphere(0.5 * (r.grid.points[a] + r.grid.points[b]));
+    });
+    SampleOptions so = options.sample;
+    so.normals = so.colors = so.texcoords = false;
+    SurfaceSamples centre = sample_surface(mesh, locator, queries, so);
+    r.cell_centers = std::move(centre.positions);
+    r.cell_center_valid = std::move(centre.valid);
+    for (std::size_t k = 0; k < cells.size(); ++k)
+      if (!cells[k].inside_face) r.cell_center_valid[k] = 0;
+    bo.cell_centers = r.cell_centers;
+    bo.cell_center_valid = r.cell_center_valid;
+  }
+  r.remesh = build_remesh(r.grid, r.samples, bo);
+  r.split = options.split;
   r.remesh.mesh.name = mesh.name.empty() ? "remesh" : mesh.name + " remesh";
   r.seconds_remesh = watch.seconds();
 
@@ -268,6 +293,16 @@ void write_geometry_image_files(const std::filesystem::path& dir, const DomainGr
 
 void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& result) {
   write_geometry_image_files(dir, result.grid, result.samples, result.remesh.mesh);
+  if (result.split == CellSplit::CenterSample) {
+    // The centre rule used samples that are not in the image: keep its choice per cell.
+    const DomainGrid& g = result.grid;
+    const int cells_x = g.type == DomainType::Tetrahedron ? g.width : g.width - 1;
+    const std::vector<std::uint8_t>& d = result.remesh.cell_diagonal_02;
+    const std::vector<float> flat(d.begin(), d.end());
+    std::vector<std::int64_t> shape{g.height - 1, cells_x};
+    if (g.charts > 1) shape.insert(shape.begin(), g.charts);
+    write_npy(dir / "diagonals.npy", flat, shape);
+  }
 }
 
 }  // namespace globe

@@ -235,3 +235,53 @@ TEST(Extension, SeparableSymmetricFilterKeepsSymmetries) {
     EXPECT_GT(worst, 1e-6) << domain_name(t);
   }
 }
+
+// grid_cells: one cell per image cell; the default diagonal is the grid's own split; a cell
+// "inside a face" has its four domain points on one face of the polyhedron (so both diagonals
+// give triangles of that face), the other tetra / octa cells straddle a domain edge.
+TEST(DomainGrid, CellsKnowTheirFaceAndDefaultDiagonal) {
+  auto coplanar = [](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    const Vec3 nrm = (b - a).cross(c - a);
+    return std::abs(nrm.normalized().dot(d - a)) < 1e-12;
+  };
+  for (DomainType t : kTypes)
+    for (int n : {1, 2, 3, 8}) {
+      const DomainGrid g = make_domain_grid(t, n);
+      const std::vector<GridCell> cells = grid_cells(g);
+      const std::string what = domain_name(t) + " n=" + std::to_string(n);
+      int inside = 0;
+      if (g.quads.empty()) {
+        ASSERT_EQ(2 * cells.size(), g.triangles.size()) << what;
+      } else {
+        ASSERT_EQ(cells.size(), g.quads.size()) << what;
+      }
+      for (std::size_t k = 0; k < cells.size(); ++k) {
+        const GridCell& c = cells[k];
+        const Quad& q = c.corners;
+        inside += c.inside_face;
+        if (g.quads.empty()) {
+          // The default triangles are the grid's pair for this cell.
+          const Face a = g.triangles[2 * k], b = g.triangles[2 * k + 1];
+          const Face ea = c.default_diagonal_02 ? Face{q[0], q[1], q[2]} : Face{q[0], q[1], q[3]};
+          const Face eb = c.default_diagonal_02 ? Face{q[0], q[2], q[3]} : Face{q[1], q[2], q[3]};
+          EXPECT_EQ(a, ea) << what << " cell " << k;
+          EXPECT_EQ(b, eb) << what << " cell " << k;
+        } else {
+          EXPECT_EQ(q, g.quads[k]) << what;
+        }
+        if (t == DomainType::FlatOctahedron) continue;  // its domain is the square
+        const Vec3 &p0 = g.points[q[0]], &p1 = g.points[q[1]], &p2 = g.points[q[2]],
+                   &p3 = g.points[q[3]];
+        EXPECT_EQ(coplanar(p0, p1, p2, p3), c.inside_face) << what << " cell " << k;
+      }
+      if (t == DomainType::Cube || (t == DomainType::FlatOctahedron && n > 1)) {
+        EXPECT_EQ(inside, static_cast<int>(cells.size())) << what;
+      } else if (t == DomainType::Octahedron) {
+        EXPECT_EQ(inside, 4 * n * n - 4 * n) << what;  // 4n cells centred on the diamond
+      } else if (t == DomainType::Tetrahedron) {
+        EXPECT_EQ(inside, 2 * n * n - 2 * n) << what;  // 2n on the two anti-diagonals
+      } else {
+        EXPECT_EQ(inside, 0) << what;
+      }
+    }
+}

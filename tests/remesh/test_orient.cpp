@@ -91,3 +91,43 @@ TEST(Orientation, RejectsBadOptions) {
 
 }  // namespace
 }  // namespace globe
+
+namespace globe {
+namespace {
+
+TEST(Orientation, StartsAreFixedRotationsAndMoreStartsNeverLose) {
+  const std::vector<Mat3> s = orientation_starts(6);
+  ASSERT_EQ(s.size(), 6u);
+  EXPECT_TRUE(s[0].isIdentity(0.0));
+  EXPECT_EQ(orientation_starts(6), s);        // fixed
+  EXPECT_EQ(orientation_starts(3)[2], s[2]);  // a prefix of the same sequence
+  for (std::size_t k = 1; k < s.size(); ++k) {
+    EXPECT_NEAR((s[k] * s[k].transpose() - Mat3::Identity()).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(s[k].determinant(), 1.0, 1e-12);
+    EXPECT_GT(Eigen::AngleAxisd(s[k]).angle(), 0.1);
+  }
+  EXPECT_THROW(orientation_starts(0), Error);
+
+  // A frame turned far from the aligned one: more starts find at least as good a rotation.
+  const Mat3 q = Eigen::AngleAxisd(2.2, Vec3(1, -1, 2).normalized()).toRotationMatrix();
+  const Turned c = turned_ellipsoid(q);
+  const DomainMap map(DomainType::Octahedron, {.kind = DomainMapKind::Gnomonic});
+  const SphereLocator loc(c.sphere, c.mesh.faces);
+  const OrientResult one =
+      optimize_orientation(c.mesh, c.sphere, loc, map, {.max_evaluations = 30});
+  const OrientResult many =
+      optimize_orientation(c.mesh, c.sphere, loc, map, {.max_evaluations = 30, .starts = 8});
+  EXPECT_EQ(one.start, 0);
+  EXPECT_GE(many.efficiency_after, one.efficiency_after);
+  EXPECT_LE(many.evaluations, 8 * 30);
+  EXPECT_GT(many.evaluations, 30);
+  EXPECT_NEAR(coarse_efficiency(c, map, many.rotation), many.efficiency_after, 1e-9);
+  const OrientResult again =
+      optimize_orientation(c.mesh, c.sphere, loc, map, {.max_evaluations = 30, .starts = 8});
+  EXPECT_EQ(again.rotation, many.rotation);
+  EXPECT_EQ(again.start, many.start);
+  EXPECT_THROW(optimize_orientation(c.mesh, c.sphere, loc, map, {.starts = 0}), Error);
+}
+
+}  // namespace
+}  // namespace globe

@@ -79,7 +79,9 @@ TEST(Remesh, AccuracyGrowsWithNOnEveryDomain) {
 
 TEST(Remesh, CubeQuadsAreSplitAlongTheShorterDiagonal) {
   const Radial c = ellipsoid();
-  const RemeshResult r = remesh_geometry_image(c.mesh, c.sphere, options(DomainType::Cube, 6));
+  RemeshOptions o = options(DomainType::Cube, 6);
+  o.split = CellSplit::ShorterDiagonal;
+  const RemeshResult r = remesh_geometry_image(c.mesh, c.sphere, o);
   const auto& P = r.samples.positions;
   // Each quad contributes 2 triangles sharing one diagonal; that diagonal is the shorter one.
   std::size_t checked = 0;
@@ -192,6 +194,128 @@ TEST(RemeshFiles, InvalidSamplesGetAMaskChannelAndMaskPng) {
     EXPECT_EQ(exr.data[4 * s + 3], r.samples.valid[s] ? 1.0f : 0.0f);
   // Accuracy is measured against the input without its hole faces: still a close fit.
   EXPECT_GT(r.accuracy.psnr_db, 30.0);
+}
+
+}  // namespace
+}  // namespace globe
+
+namespace globe {
+namespace {
+
+constexpr CellSplit kSplits[] = {CellSplit::Domain, CellSplit::ShorterDiagonal,
+                                 CellSplit::CenterSample};
+
+// A bumpy closed surface (radially parametrized), where the splits differ.
+Radial bumpy() {
+  Radial c;
+  c.mesh = shapes::icosphere(4);
+  for (const Vec3& p : c.mesh.positions) c.sphere.push_back(p.normalized());
+  for (Vec3& p : c.mesh.positions) {
+    const double r =
+        1.0 + 0.15 * std::sin(5 * p.x()) * std::cos(4 * p.y() + 1) + 0.1 * p.z() * p.z();
+    p = Vec3(1.8 * p.x(), 0.7 * p.y(), p.z()) * r;
+  }
+  c.mesh.name = "bumpy";
+  return c;
+}
+
+TEST(RemeshSplit, EverySplitGivesAClosedGenus0RemeshAndLodDownToOne) {
+  const Radial c = bumpy();
+  for (DomainType t : kDomains)
+    for (CellSplit split : kSplits) {
+      for (int n : {1, 2, 3, 8}) {
+        RemeshOptions o = options(t, n);
+        o.metrics = false;
+        o.split = split;
+        const RemeshResult r = remesh_geometry_image(c.mesh, c.sphere, o);
+        const std::string what =
+            domain_name(t) + " " + cell_split_name(split) + " n=" + std::to_string(n);
+        EXPECT_EQ(r.remesh.mesh.n_vertices(), expected_vertices(t, n)) << what;
+        EXPECT_EQ(r.remesh.mesh.n_faces(), 2 * expected_vertices(t, n) - 4) << what;
+        EXPECT_EQ(test::closed_genus0_problem(r.remesh.mesh), "") << what;
+        EXPECT_EQ(r.cell_centers.empty(), split != CellSplit::CenterSample) << what;
+        if (n != 8) continue;
+        BuildRemeshOptions bo{.split = split,
+                              .cell_centers = r.cell_centers,
+                              .cell_center_valid = r.cell_center_valid};
+        const std::vector<LodLevel> levels =
+            geometry_image_lod(r.grid, r.samples.positions, r.samples.valid, r.samples.normals, bo);
+        ASSERT_EQ(levels.size(), 4u) << what;
+        // Level n is the remesh itself.
+        EXPECT_EQ(levels[0].remesh.mesh.faces, r.remesh.mesh.faces) << what;
+        for (const LodLevel& l : levels) {
+          EXPECT_EQ(test::closed_genus0_problem(l.remesh.mesh), "") << what << " level " << l.n;
+          EXPECT_EQ(l.remesh.mesh.n_vertices(), expected_vertices(t, l.n)) << what;
+        }
+        const Index base_v = levels.back().remesh.mesh.n_vertices();
+        EXPECT_EQ(base_v, t == DomainType::Tetrahedron ? 4 : t == DomainType::Cube ? 8 : 6) << what;
+      }
+    }
+}
+
+TEST(RemeshSplit, ShorterAndCenterSplitsChooseTheirDiagonalPerCell) {
+  const Radial c = bumpy();
+  for (DomainType t : {DomainType::Tetrahedron, DomainType::Octahedron}) {
+    RemeshOptions o = options(t, 12);
+    o.metrics = false;
+    o.split = CellSplit::Domain;
+    const RemeshResult dom = remesh_geometry_image(c.mesh, c.sphere, o);
+    o.split = CellSplit::ShorterDiagonal;
+    const RemeshResult sh = remesh_geometry_image(c.mesh, c.sphere, o);
+    o.split = CellSplit::CenterSample;
+    const RemeshResult ce = remesh_geometry_image(c.mesh, c.sphere, o);
+    const std::vector<GridCell> cells = grid_cells(dom.grid);
+    const auto& P = dom.samples.positions;
+    int flipped_short = 0, flipped_centre = 0;
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      const Quad& q = cells[k].corners;
+      // Each remesh lists cell k's two triangles at 2k, 2k + 1; the diagonal they share.
+      auto uses02 = [&](const GridRemesh& g) {
+        const Face& f = g.sample_faces[2 * k];
+        int hits = 0;
+        for (Index v : f) hits += (v == q[0] || v == q[2]);
+        return hits == 2;
+      };
+      EXPECT_EQ(uses02(dom.remesh), cells[k].default_diagonal_02);
+      if (!cells[k].inside_face) {
+        EXPECT_EQ(uses02(sh.remesh), cells[k].default_diagonal_02);
+        EXPECT_EQ(uses02(ce.remesh), cells[k].default_diagonal_02);
+        EXPECT_FALSE(ce.cell_center_valid[k]);
+        continue;
+      }
+      const double d02 = (P[q[0]] - P[q[2]]).norm(), d13 = (P[q[1]] - P[q[3]]).norm();
+      EXPECT_EQ(uses02(sh.remesh), d02 <= d13);
+      ASSERT_TRUE(ce.cell_center_valid[k]);
+      const Vec3& m = ce.cell_centers[k];
+      EXPECT_EQ(uses02(ce.remesh),
+                (0.5 * (P[q[0]] + P[q[2]]) - m).norm() <= (0.5 * (P[q[1]] + P[q[3]]) - m).norm());
+      flipped_short += uses02(sh.remesh) != cells[k].default_diagonal_02;
+      flipped_centre += uses02(ce.remesh) != cells[k].default_diagonal_02;
+    }
+    // On this stretched, bumpy surface both rules leave the domain's pattern somewhere.
+    EXPECT_GT(flipped_short, 0) << domain_name(t);
+    EXPECT_GT(flipped_centre, 0) << domain_name(t);
+  }
+}
+
+TEST(RemeshSplit, CenterSplitIsCloserToTheSurfaceAndDeterministic) {
+  const Radial c = bumpy();
+  for (DomainType t : kDomains) {
+    RemeshOptions o = options(t, 16);
+    o.compare.samples = 100000;
+    o.split = CellSplit::Domain;
+    const RemeshResult dom = remesh_geometry_image(c.mesh, c.sphere, o);
+    o.split = CellSplit::CenterSample;
+    const RemeshResult ce = remesh_geometry_image(c.mesh, c.sphere, o);
+    EXPECT_LT(ce.accuracy.rms_symmetric, dom.accuracy.rms_symmetric) << domain_name(t);
+    const RemeshResult again = remesh_geometry_image(c.mesh, c.sphere, o);
+    EXPECT_EQ(again.remesh.mesh.faces, ce.remesh.mesh.faces) << domain_name(t);
+    EXPECT_EQ(again.accuracy.rms_symmetric, ce.accuracy.rms_symmetric) << domain_name(t);
+  }
+  EXPECT_EQ(parse_cell_split("center"), CellSplit::CenterSample);
+  EXPECT_EQ(parse_cell_split(cell_split_name(CellSplit::ShorterDiagonal)),
+            CellSplit::ShorterDiagonal);
+  EXPECT_THROW(parse_cell_split("longer"), Error);
 }
 
 }  // namespace

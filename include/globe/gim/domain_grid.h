@@ -53,6 +53,26 @@ std::vector<Vec3> grid_sphere_points(const DomainGrid& grid, const DomainMap& ma
 std::vector<Face> triangulate_quads(const DomainGrid& grid,
                                     const std::function<bool(Index quad)>& use_diagonal_02 = {});
 
+/// One cell of the image grid: the quad of samples (i,j), (i+1,j), (i+1,j+1), (i,j+1) (tetra:
+/// i+1 wraps to 0).
+struct GridCell {
+  Quad corners{};
+  /// The cell lies inside one domain face, so either diagonal splits it into two triangles of
+  /// that face: false for tetra / octa cells whose default diagonal is an edge of the
+  /// tetrahedron or octahedron; true for every cube cell and every flat-octa cell (its domain is
+  /// the square) except at n = 1 (where only the default pattern is a manifold).
+  bool inside_face = false;
+  /// The default split (unfolded_grid_triangles / triangulate_quads without a predicate): along
+  /// corners 0–2 (true) or 1–3 (false). For tetra and octa, cell k's default triangles are
+  /// grid.triangles[2k] and [2k+1]. The midpoint of this diagonal's two domain points is the
+  /// cell's centre on the domain.
+  bool default_diagonal_02 = false;
+};
+
+/// The grid's cells in chart, row, column order: cell k is the quad grid.quads[k] (cube,
+/// flat-octa) or the pair of triangles grid.triangles[2k], [2k+1] (tetra, octa).
+std::vector<GridCell> grid_cells(const DomainGrid& grid);
+
 /// Triangles of the grid (tetra, octa: grid.triangles; cube, flat-octa: triangulate_quads with
 /// the shorter diagonal measured on `positions` (one per sample; empty = default diagonal)).
 std::vector<Face> grid_triangles(const DomainGrid& grid, const std::vector<Vec3>& positions = {});

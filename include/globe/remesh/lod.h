@@ -21,10 +21,14 @@ struct LodLevel {
 };
 
 /// All levels n, n/2, …, 1 of the geometry image `positions` (#S samples of `grid`; `valid` and
-/// `normals` empty or #S). Throws globe::Error(InvalidInput) unless grid.n is a power of two and
-/// the sizes match.
+/// `normals` empty or #S), each triangulated with build_remesh(…, options). For
+/// CellSplit::CenterSample the coarser levels take each cell's centre from the finer image (the
+/// sample at the centre of the cell's 2^k × 2^k block), level n from options.cell_centers or
+/// options.cell_diagonal_02 (the shorter diagonal when both are empty). Throws
+/// globe::Error(InvalidInput) unless grid.n is a power of two and the sizes match.
 std::vector<LodLevel> geometry_image_lod(const DomainGrid& grid, std::span<const Vec3> positions,
                                          std::span<const std::uint8_t> valid = {},
-                                         std::span<const Vec3> normals = {});
+                                         std::span<const Vec3> normals = {},
+                                         const BuildRemeshOptions& options = {});
 
 }  // namespace globe

@@ -5,11 +5,14 @@
 // D → M stretch efficiency, measured on a coarse tessellation of the same domain (octa n = 24:
 // across rotations it tracks the efficiency at n = 128 up to a near-constant offset;
 // docs/remesh.md).
-//   R = I; for h = initial_step, h/2, … ≥ final_step: repeat { for each axis k and sign ±:
-//     try exp(±h [e_k]×) R, keep it if the efficiency rises } until no move helps.
+//   for each start R0 (I, then orientation_starts' spread rotations): R = R0;
+//     for h = initial_step, h/2, … ≥ final_step: repeat { for each axis k and sign ±:
+//       try exp(±h [e_k]×) R, keep it if the efficiency rises } until no move helps;
+//   return the best R over the starts.
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "globe/core/types.h"
 #include "globe/domain/domain_map.h"
@@ -25,8 +28,13 @@ struct OrientOptions {
   /// First and last rotation step of the pattern search, radians (0 < final_step ≤ initial_step).
   double initial_step = 0.25;
   double final_step = 0.008;
-  /// Upper bound on efficiency evaluations (each costs one coarse sampling, ~1 ms on the bunny).
+  /// Upper bound on efficiency evaluations per start (each costs one coarse sampling, ~1 ms on
+  /// the bunny).
   int max_evaluations = 80;
+  /// Starts of the search (1 ≤ starts ≤ 1000): the given frame, then orientation_starts(starts)'s
+  /// spread rotations; each is searched and the best result is kept (the landscape has several
+  /// local optima).
+  int starts = 1;
 };
 
 struct OrientResult {
@@ -35,9 +43,15 @@ struct OrientResult {
   double efficiency_before = 0.0;    ///< coarse D → M efficiency with R = I
   double efficiency_after = 0.0;     ///< coarse D → M efficiency with R
   int n = 0;                         ///< the coarse tessellation used
-  int evaluations = 0;               ///< efficiency evaluations made
+  int evaluations = 0;               ///< efficiency evaluations made (all starts)
+  int start = 0;                     ///< the start the best rotation was found from (0 = given)
   double seconds = 0.0;
 };
+
+/// `count` start rotations: the identity, then fixed pseudo-random rotations uniform over SO(3)
+/// (Shoemake's method on a fixed splitmix64 stream; the same for every call). Throws
+/// globe::Error(InvalidInput) if count < 1.
+std::vector<Mat3> orientation_starts(int count);
 
 /// The rotation R maximizing the coarse D → M stretch efficiency of `mesh` (#V positions),
 /// parametrized by `sphere_points` (#V unit vectors, located through `locator`, built on the

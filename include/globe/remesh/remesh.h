@@ -3,8 +3,9 @@
 // samples — and the watertight remesh it encodes, with the paper's Table 3 quality numbers.
 //   for each grid sample: domain point → D → S → containing spherical triangle of S (locate.h)
 //     → barycentrics through the inverse gnomonic map → surface point (+ normal, color, uv)
-//   weld grid duplicates (DomainGrid::unique_id), triangles as the domain dictates, cube and
-//   flat-octa quads split along the shorter diagonal on the sampled surface.
+//   weld grid duplicates (DomainGrid::unique_id); every grid cell inside a domain face split
+//   along the diagonal that best interpolates the surface at the cell's centre (CellSplit; the
+//   paper's rule, the shorter diagonal for the cube, is an option).
 // The remesh of a closed input is a closed genus-0 2-manifold; samples in hole faces are invalid
 // and the faces touching them are dropped. Beyond the paper: remesh_param_options lets the
 // parametrization minimize the stretch of D → M directly (domain/metric_field.h).
@@ -12,6 +13,8 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "globe/core/progress.h"
@@ -36,12 +39,54 @@ struct GridRemesh {
   /// The remesh faces in grid sample indices (before welding): domain triangles of D → M.
   std::vector<Face> sample_faces;
   Index dropped_faces = 0;  ///< faces with an invalid corner (in hole faces)
+  /// Per grid cell (grid_cells order): 1 if it was split along corners 0–2, 0 for 1–3. Empty
+  /// when the grid's own triangles were used (CellSplit::Domain on tetra / octa).
+  std::vector<std::uint8_t> cell_diagonal_02;
 };
 
-/// Welds and triangulates `samples` (one per grid sample) over `grid`. Cube and flat-octa quads
-/// are split along the diagonal that is shorter between the sampled surface points. Throws
-/// globe::Error(InvalidInput) if the sample count is not grid.n_samples().
-GridRemesh build_remesh(const DomainGrid& grid, const SurfaceSamples& samples);
+/// How the remesh splits the grid cells that lie inside one domain face (gim/domain_grid.h,
+/// GridCell::inside_face; the other cells always keep the diagonal on the domain edge).
+enum class CellSplit {
+  /// Tetra and octa: the domain's pattern (grid.triangles: in the domain every cell is a 60°
+  /// rhombus split along its short diagonal, equilateral triangles). Cube and flat-octa: the
+  /// diagonal shorter on the sampled surface (the paper's rule for the cube).
+  Domain,
+  /// Every domain: the diagonal shorter on the sampled surface.
+  ShorterDiagonal,
+  /// Every domain: the diagonal whose chord midpoint is closer to the surface sampled at the
+  /// cell's centre (the remesh then interpolates the surface best at the centre, where both
+  /// diagonals meet in the domain). Needs BuildRemeshOptions::cell_centers; cells without a
+  /// valid centre fall back to ShorterDiagonal.
+  CenterSample,
+};
+
+/// Parses "domain", "shorter" (ShorterDiagonal) or "center" (CenterSample); throws
+/// globe::Error(InvalidInput) naming them otherwise.
+CellSplit parse_cell_split(std::string_view name);
+/// "domain", "shorter" or "center".
+std::string cell_split_name(CellSplit split);
+
+struct BuildRemeshOptions {
+  CellSplit split = CellSplit::Domain;  ///< how cells inside one domain face are split
+  /// CenterSample only: one surface point per grid cell (grid_cells order), the surface at the
+  /// cell's domain centre; `cell_center_valid` (same size, or empty = all valid) flags those that
+  /// exist. Empty: CenterSample behaves like ShorterDiagonal.
+  std::span<const Vec3> cell_centers = {};
+  std::span<const std::uint8_t> cell_center_valid = {};
+  /// If non-empty (one per cell, grid_cells order): the diagonal of every cell inside a face
+  /// (1: corners 0–2), overriding `split` — GridRemesh::cell_diagonal_02 of an earlier build, to
+  /// rebuild the same remesh from its files (diagonals.npy).
+  std::span<const std::uint8_t> cell_diagonal_02 = {};
+};
+
+/// Welds and triangulates `samples` (one per grid sample) over `grid`, splitting cells as
+/// options.split says (default: tetra / octa as the domain, cube and flat-octa quads along the
+/// diagonal shorter between the sampled surface points). Every split keeps each triangle inside
+/// one domain face, so the remesh of a closed input stays a closed genus-0 2-manifold. Throws
+/// globe::Error(InvalidInput) if the sample count is not grid.n_samples() or cell_centers has
+/// the wrong size.
+GridRemesh build_remesh(const DomainGrid& grid, const SurfaceSamples& samples,
+                        const BuildRemeshOptions& options = {});
 
 /// Domain points for measuring D → M stretch: the polyhedron points for tetra, octa and cube;
 /// for the flat octahedron, whose metric is that of the unfolded square, the image position
@@ -64,6 +109,11 @@ struct RemeshOptions {
   /// only defined up to a rotation; false samples it as given.
   bool optimize_orientation = true;
   OrientOptions orient;  ///< the search's coarse grid and steps
+  /// How grid cells inside a domain face are split into the remesh's triangles (CellSplit).
+  /// CenterSample (default) samples the surface once more at every such cell's centre and
+  /// keeps the diagonal that interpolates it best: +0.3 to +1.5 dB PSNR on all 24 Table 3 cells
+  /// over Domain (docs/remesh.md); D → M efficiency within ±0.005.
+  CellSplit split = CellSplit::CenterSample;
   /// Beyond the paper (§7): when the pipeline parametrizes for this remesh, minimize the stretch
   /// of D → M instead of S → M by modulating the sphere optimizer's metric with this domain's
   /// D → S map (remesh_param_options). remesh_geometry_image itself ignores it.
@@ -88,8 +138,13 @@ struct RemeshResult {
   /// #S sphere points of the grid samples on the given parametrization's sphere: Rᵀ ψ(d) for
   /// the D → S map ψ and the orientation R (identity unless optimize_orientation).
   std::vector<Vec3> sphere_points;
-  OrientResult orientation;            ///< R and the coarse D → M efficiency before / after
-  SurfaceSamples samples;              ///< #S surface samples (the geometry image channels)
+  OrientResult orientation;             ///< R and the coarse D → M efficiency before / after
+  CellSplit split = CellSplit::Domain;  ///< the split the remesh was built with
+  SurfaceSamples samples;               ///< #S surface samples (the geometry image channels)
+  /// CellSplit::CenterSample only (else empty): the surface at each grid cell's centre
+  /// (grid_cells order) and whether it is valid (0 also for cells not inside a domain face).
+  std::vector<Vec3> cell_centers;
+  std::vector<std::uint8_t> cell_center_valid;
   GridRemesh remesh;                   ///< the watertight remesh
   StretchDmResult stretch_dm;          ///< L² stretch of D → M (Table 3)
   double stretch_efficiency_ds = 0.0;  ///< D → S on the n-tessellation
@@ -129,7 +184,9 @@ CompareResult remesh_accuracy(const Mesh& mesh, const RemeshResult& result,
 /// Writes geometry.exr (float32 RGB = XYZ, RGBA with A = mask when some samples are invalid),
 /// geometry.npy (float32 H × W × 3, or 6 × H × W × 3 for the cube), normals.exr, colors.exr /
 /// texcoords.exr when present, mask.png when some samples are invalid, preview.png, remesh.ply
-/// and remesh.obj into `dir` (created if needed). EXR and PNG place the cube's 6 charts side by
+/// and remesh.obj into `dir` (created if needed); for CellSplit::CenterSample also diagonals.npy
+/// (float32 [6 ×] cells_y × cells_x, 1 = the cell is split along corners 0–2; that split used
+/// samples that are not in the image). EXR and PNG place the cube's 6 charts side by
 /// side left to right in the order +x, −x, +y, −y, +z, −z (image 6W × H). All writes are atomic.
 void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& result);
 
