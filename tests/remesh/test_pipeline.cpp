@@ -318,5 +318,32 @@ TEST(RemeshSplit, CenterSplitIsCloserToTheSurfaceAndDeterministic) {
   EXPECT_THROW(parse_cell_split("longer"), Error);
 }
 
+TEST(RemeshSplit, DiagonalsFileRebuildsTheCenterSplitRemesh) {
+  const Radial c = bumpy();
+  for (DomainType t : {DomainType::Tetrahedron, DomainType::Cube}) {
+    RemeshOptions o = options(t, 8);
+    o.metrics = false;
+    const RemeshResult r = remesh_geometry_image(c.mesh, c.sphere, o);
+    ASSERT_EQ(r.split, CellSplit::CenterSample);
+    const auto dir = test::temp_dir() / ("diagonals_" + domain_name(t));
+    write_remesh_files(dir, r);
+    std::vector<std::int64_t> shape;
+    const std::vector<float> d = read_npy(dir / "diagonals.npy", shape);
+    ASSERT_EQ(d.size(), r.remesh.cell_diagonal_02.size());
+    EXPECT_EQ(shape.size(), t == DomainType::Cube ? 3u : 2u);
+    std::vector<std::uint8_t> bits;
+    for (float v : d) bits.push_back(v > 0.5f ? 1 : 0);
+    EXPECT_EQ(bits, r.remesh.cell_diagonal_02);
+    // The stored diagonals give the same remesh without the centre samples, and LOD level n too.
+    const GridRemesh again = build_remesh(r.grid, r.samples, {.cell_diagonal_02 = bits});
+    EXPECT_EQ(again.mesh.faces, r.remesh.mesh.faces);
+    const std::vector<LodLevel> levels =
+        geometry_image_lod(r.grid, r.samples.positions, {}, {},
+                           {.split = CellSplit::CenterSample, .cell_diagonal_02 = bits});
+    EXPECT_EQ(levels[0].remesh.mesh.faces, r.remesh.mesh.faces);
+    std::filesystem::remove_all(dir);
+  }
+}
+
 }  // namespace
 }  // namespace globe
