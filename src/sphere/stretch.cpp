@@ -31,7 +31,8 @@ struct Accumulator {
   double mesh_area = 0.0;
   double sphere_area = 0.0;
   double linf = 0.0;
-  bool plan_only = false;  // record the subdivision depth only (plan_face_stretch)
+  double linf_squared = 0.0;  // SphereToSurface: max σ1² (one square root per face, not per piece)
+  bool plan_only = false;     // record the subdivision depth only (plan_face_stretch)
 };
 
 // |Σ d_j P_j|² for a barycentric difference d (Σ d_j = 0), from squared edge lengths only.
@@ -101,7 +102,7 @@ void evaluate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVer
   const double disc = std::sqrt(std::max(s * s - 4.0 * d * d, 0.0));
   const double smax2 = 0.5 * (s + disc);
   const double smin2 = 2.0 * d * d / (s + disc);
-  double plain, reg, linf;
+  double plain, reg;
   const double half_p = 0.5 * o.regularizer_power;
   // x^(p/2) by multiplication for the usual integer exponents (pow dominated the profile).
   auto power = [&](double x) {
@@ -113,17 +114,16 @@ void evaluate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVer
   if (o.direction == StretchDirection::SphereToSurface) {
     plain = am * 0.5 * s;
     reg = o.regularizer_epsilon > 0.0 ? 0.5 * o.regularizer_epsilon * am / power(smin2) : 0.0;
-    linf = std::sqrt(smax2);
+    acc.linf_squared = std::max(acc.linf_squared, smax2);
   } else {
     plain = as * 0.5 * s / (d * d);
     reg = o.regularizer_epsilon > 0.0 ? 0.5 * o.regularizer_epsilon * as * power(smax2) : 0.0;
-    linf = 1.0 / std::sqrt(smin2);
+    acc.linf = std::max(acc.linf, 1.0 / std::sqrt(smin2));
   }
   acc.plain += plain;
   acc.energy += plain + reg;
   acc.mesh_area += am;
   acc.sphere_area += as;
-  acc.linf = std::max(acc.linf, linf);
 }
 
 PieceVertex midpoint(const PieceVertex& a, const PieceVertex& b, const Vec3& n) {
@@ -225,7 +225,7 @@ FaceStretch face_stretch_impl(const MeshTriangle& m, const Vec3& a, const Vec3& 
   r.energy_plain = acc.plain;
   r.mesh_area = m.area;
   r.sphere_area = acc.sphere_area;
-  r.linf = acc.linf;
+  r.linf = std::max(acc.linf, std::sqrt(acc.linf_squared));
   if (!std::isfinite(r.energy)) r.energy = r.energy_plain = kInf;
   return r;
 }

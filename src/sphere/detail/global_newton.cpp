@@ -98,10 +98,11 @@ class ScopedSerialBlas {
 };
 
 // The sparse pattern of the 2n×2n Hessian (both triangles) and, for every face, the value slot
-// of each of its 36 (corner a, corner b, i, j) entries, so assembly is a scatter-add.
+// of each of its 9 (corner a, corner b) 2×2 blocks, so assembly is a scatter-add: entry (i, j)
+// of block (a, b) is at slot + i + j · (column length of corner b's unknowns).
 struct Pattern {
   SpMat matrix;
-  std::vector<int> slot;  // nf × 36, -1 for fixed corners
+  std::vector<int> slot;  // nf × 9, -1 for fixed corners
   std::vector<int> diagonal_slot;
 };
 
@@ -163,17 +164,15 @@ Pattern build_pattern(const std::vector<Face>& faces, Index nf, const std::vecto
     }
   }
   outer[n_unknowns] = at;
-  p.slot.resize(static_cast<std::size_t>(nf) * 36);
+  p.slot.resize(static_cast<std::size_t>(nf) * 9);
   for (Index f = 0; f < nf; ++f) {
-    int* slot = &p.slot[static_cast<std::size_t>(f) * 36];
+    int* slot = &p.slot[static_cast<std::size_t>(f) * 9];
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) {
         const Index ua = faces[f][a], ub = faces[f][b];
         const int va = var[ua], vb = var[ub];
         const int pos = va >= 0 && vb >= 0 ? position(ub, ua) : -1;
-        for (int i = 0; i < 2; ++i)
-          for (int j = 0; j < 2; ++j)
-            slot[(2 * a + i) * 6 + 2 * b + j] = pos < 0 ? -1 : outer[2 * vb + j] + 2 * pos + i;
+        slot[3 * a + b] = pos < 0 ? -1 : outer[2 * vb] + 2 * pos;
       }
   }
   p.diagonal_slot.resize(n_unknowns);
@@ -483,6 +482,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     // 6×6 Hessians was 77 MB at igea's final level, and first-touch page faults are expensive.
     G.setZero();
     double* values = H.valuePtr();
+    const int* outer = H.outerIndexPtr();
     if (fresh) std::fill(values, values + H.nonZeros(), 0.0);
     for (Index c0 = 0; c0 < nf; c0 += kChunk) {
       const Index c1 = std::min<Index>(nf, c0 + kChunk);
@@ -535,9 +535,18 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
         }
         if (!fresh) continue;
         const Mat6& hf = hess[f - c0];
-        const int* slot = &pattern.slot[static_cast<std::size_t>(f) * 36];
-        for (int k = 0; k < 36; ++k)
-          if (slot[k] >= 0) values[slot[k]] += hf(k / 6, k % 6);
+        const int* slot = &pattern.slot[static_cast<std::size_t>(f) * 9];
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) {
+            const int at = slot[3 * a + b];
+            if (at < 0) continue;
+            const int vb = var[t[b]];
+            const int stride = outer[2 * vb + 1] - outer[2 * vb];
+            values[at] += hf(2 * a, 2 * b);
+            values[at + 1] += hf(2 * a + 1, 2 * b);
+            values[at + stride] += hf(2 * a, 2 * b + 1);
+            values[at + stride + 1] += hf(2 * a + 1, 2 * b + 1);
+          }
       }
     }
     if (fresh) {
