@@ -108,6 +108,30 @@ void BM_RemeshStageOctaBunny(benchmark::State& state) {
 }
 BENCHMARK(BM_RemeshStageOctaBunny)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
+// The remesh stage without the accuracy measurement, per cell split (arg 0 = domain, 1 = shorter,
+// 2 = center): the cost of the centre split's extra sample per cell.
+void BM_RemeshNoMetricsOctaBunny(benchmark::State& state) {
+  const Bunny* b = bunny();
+  if (!b) {
+    state.SkipWithError("shared models not found");
+    return;
+  }
+  globe::RemeshOptions o;
+  o.metrics = false;
+  o.stretch_sm = false;
+  o.split = static_cast<globe::CellSplit>(state.range(0));
+  for (auto _ : state) {
+    const globe::RemeshResult r = globe::remesh_geometry_image(b->mesh, b->sphere, o);
+    benchmark::DoNotOptimize(r.remesh.mesh.faces.data());
+    state.counters["seconds_remesh"] = r.seconds_remesh;
+  }
+}
+BENCHMARK(BM_RemeshNoMetricsOctaBunny)
+    ->Arg(0)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 }  // namespace
 
 BENCHMARK_MAIN();
