@@ -286,22 +286,24 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   std::vector<Index> nbrs;
   // Insertion in batches: each vsplit is applied and its new vertex placed in the kernel of its
   // ring at once (serially, cheap); the vertex visits that follow (new vertex, its ring, new
-  // vertex again) are queued and run at the end of the batch, in the batch's final topology.
-  // The queued visits are scheduled into rounds: a visit goes one round after the latest
-  // earlier visit of any vertex of its closed 1-ring, so visits of one round neither read nor
-  // write each other's vertices, and running a round in parallel gives exactly what running the
+  // vertex again: one "task" per vsplit) are queued and run at the end of the batch, in the
+  // batch's final topology. The tasks are scheduled into rounds: a task goes one round after
+  // the latest earlier task that wrote a vertex of the closed 1-ring of any vertex it writes,
+  // so the tasks of one round neither read nor write each other's vertices, and running a
+  // round's tasks in parallel (each task's visits in order) gives exactly what running the
   // queue in order gives — the same map for any thread count.
-  std::vector<Index> queue;
+  std::vector<Index> queue;             // the visits, task after task
+  std::vector<std::size_t> task_start;  // task t = queue[task_start[t], task_start[t + 1])
   std::vector<int> last_round(n_total, -1);
   std::vector<int> round_of;
-  std::vector<Index> by_round;
+  std::vector<int> by_round;
   std::vector<int> round_start;
   std::vector<std::unique_ptr<detail::VertexRelaxer>> worker_relaxers;
   const bool parallel_visits = threads > 1 && options.method == VertexOptimizer::Newton;
   std::optional<tbb::task_arena> arena;
   if (parallel_visits) {
     arena.emplace(threads);
-    for (int k = 0; k < threads + 1; ++k)
+    for (int w = 0; w < threads + 1; ++w)
       worker_relaxers.push_back(
           std::make_unique<detail::VertexRelaxer>(stretch, options.method, 4, options.seed));
   }
@@ -311,53 +313,58 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
     const auto o = rx.optimize(sph[v], visit_iterations);
     if (o.moved) sph[v] = o.point;
   };
+  auto run_task = [&](detail::VertexRelaxer& rx, int t) {
+    for (std::size_t q = task_start[t]; q < task_start[t + 1]; ++q) visit_with(rx, queue[q]);
+  };
   auto run_queue = [&]() {
     if (queue.empty()) return;
     const Stopwatch queue_watch;
     r.vertex_visits += static_cast<std::int64_t>(queue.size());
+    task_start.push_back(queue.size());
+    const int n_tasks = static_cast<int>(task_start.size()) - 1;
     if (!parallel_visits) {
       for (Index v : queue) visit_with(relaxer, v);
-      queue.clear();
-      r.seconds_insertion += queue_watch.seconds();
-      return;
-    }
-    round_of.resize(queue.size());
-    int n_rounds = 0;
-    for (std::size_t k = 0; k < queue.size(); ++k) {
-      const Index v = queue[k];
-      int rd = last_round[v];
-      for (Index f : ref.vertex_faces(v))
-        for (Index u : ref.faces()[f]) rd = std::max(rd, last_round[u]);
-      ++rd;
-      last_round[v] = rd;
-      round_of[k] = rd;
-      n_rounds = std::max(n_rounds, rd + 1);
-    }
-    round_start.assign(static_cast<std::size_t>(n_rounds) + 1, 0);
-    for (int rd : round_of) ++round_start[rd + 1];
-    for (int k = 0; k < n_rounds; ++k) round_start[k + 1] += round_start[k];
-    by_round.resize(queue.size());
-    {
-      std::vector<int> fill(round_start.begin(), round_start.end() - 1);
-      for (std::size_t k = 0; k < queue.size(); ++k) by_round[fill[round_of[k]]++] = queue[k];
-    }
-    for (Index v : queue) last_round[v] = -1;
-    for (int k = 0; k < n_rounds; ++k) {
-      const int lo = round_start[k], hi = round_start[k + 1];
-      if (hi - lo < 16) {
-        for (int j = lo; j < hi; ++j) visit_with(relaxer, by_round[j]);
-        continue;
+    } else {
+      round_of.resize(n_tasks);
+      int n_rounds = 0;
+      for (int t = 0; t < n_tasks; ++t) {
+        int rd = -1;
+        for (std::size_t q = task_start[t]; q < task_start[t + 1]; ++q)
+          for (Index f : ref.vertex_faces(queue[q]))
+            for (Index u : ref.faces()[f]) rd = std::max(rd, last_round[u]);
+        ++rd;
+        for (std::size_t q = task_start[t]; q < task_start[t + 1]; ++q) last_round[queue[q]] = rd;
+        round_of[t] = rd;
+        n_rounds = std::max(n_rounds, rd + 1);
       }
-      arena->execute([&] {
-        tbb::parallel_for(
-            tbb::blocked_range<int>(lo, hi, 8), [&](const tbb::blocked_range<int>& br) {
-              const int slot = std::clamp(tbb::this_task_arena::current_thread_index(), 0, threads);
-              detail::VertexRelaxer& rx = *worker_relaxers[static_cast<std::size_t>(slot)];
-              for (int j = br.begin(); j < br.end(); ++j) visit_with(rx, by_round[j]);
-            });
-      });
+      round_start.assign(static_cast<std::size_t>(n_rounds) + 1, 0);
+      for (int rd : round_of) ++round_start[rd + 1];
+      for (int k = 0; k < n_rounds; ++k) round_start[k + 1] += round_start[k];
+      by_round.resize(n_tasks);
+      {
+        std::vector<int> fill(round_start.begin(), round_start.end() - 1);
+        for (int t = 0; t < n_tasks; ++t) by_round[fill[round_of[t]]++] = t;
+      }
+      for (Index v : queue) last_round[v] = -1;
+      for (int k = 0; k < n_rounds; ++k) {
+        const int lo = round_start[k], hi = round_start[k + 1];
+        if (hi - lo < 4) {
+          for (int j = lo; j < hi; ++j) run_task(relaxer, by_round[j]);
+          continue;
+        }
+        arena->execute([&] {
+          tbb::parallel_for(
+              tbb::blocked_range<int>(lo, hi, 1), [&](const tbb::blocked_range<int>& br) {
+                const int slot =
+                    std::clamp(tbb::this_task_arena::current_thread_index(), 0, threads);
+                detail::VertexRelaxer& rx = *worker_relaxers[static_cast<std::size_t>(slot)];
+                for (int j = br.begin(); j < br.end(); ++j) run_task(rx, by_round[j]);
+              });
+        });
+      }
     }
     queue.clear();
+    task_start.clear();
     r.seconds_insertion += queue_watch.seconds();
   };
   // Vsplits per batch: a small fraction of the current vertex count, so few vertices of a batch
@@ -387,7 +394,8 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
                             std::to_string(i) + " (please report this mesh)");
     sph[vt] = p;
     update_metric(static_cast<Index>(face_metric.size()));
-    // Queue the new vertex and its ring.
+    // Queue the new vertex and its ring (one task).
+    task_start.push_back(queue.size());
     nbrs.clear();
     for (Index f : ref.vertex_faces(vt))
       for (Index u : ref.faces()[f])
