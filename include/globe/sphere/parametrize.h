@@ -3,7 +3,9 @@
 //
 //   base tetrahedron → regular tetrahedron on S
 //   for each vsplit: place the new vertex strictly inside the kernel of its ring's spherical
-//     polygon, then optimize it and its ring (optimize.h: every move stays in the 1-ring kernel);
+//     polygon, then optimize it and its ring (optimize.h: every move stays in the 1-ring kernel;
+//     the optimizations of a batch of vsplits run at the batch's end, independent ones in
+//     parallel, with the result of running them in order);
 //     each time #V grew by `global_growth` (and at the end): heal the worst spots with one-vertex
 //     moves, then projected-Newton steps on all vertices until the energy stops decreasing (new,
 //     not in the paper; docs/sphere.md)

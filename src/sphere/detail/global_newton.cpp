@@ -577,7 +577,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     Stopwatch ls_watch;
     // Energy of the step t·D written into `out`, +inf if a triangle would flip or the degree
     // changed (all triangles positive and total area 4π: still an embedding).
-    auto try_step = [&](double t, std::vector<Vec3>& out) {
+    auto feasible_step = [&](double t, std::vector<Vec3>& out) {
       for (Index v = 0; v < nv; ++v) {
         const int k = var[v];
         out[v] =
@@ -586,21 +586,37 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
       }
       for (Index f = 0; f < nf; ++f) {
         const Face& tf = faces[f];
-        if (!is_positive_spherical_triangle(out[tf[0]], out[tf[1]], out[tf[2]])) return kInf;
+        if (!is_positive_spherical_triangle(out[tf[0]], out[tf[1]], out[tf[2]])) return false;
       }
       double area = 0.0;
       for (Index f = 0; f < nf; ++f) {
         const Face& tf = faces[f];
         area += spherical_triangle_area(out[tf[0]], out[tf[1]], out[tf[2]]);
       }
-      if (std::abs(area - kFourPi) > 1e-6 * kFourPi) return kInf;
-      return total(out.data());
+      return std::abs(area - kFourPi) <= 1e-6 * kFourPi;
+    };
+    auto try_step = [&](double t, std::vector<Vec3>& out) {
+      return feasible_step(t, out) ? total(out.data()) : kInf;
     };
     bool accepted = false;
     double rel = 0.0;
     double t = 1.0;
     for (int ls = 0; ls < 30; ++ls, t *= 0.5) {
       double enew = try_step(t, cand);
+      if (ls == 0 && enew == kInf && options.feasible_bisection > 0) {
+        // The full step flips a triangle (igea's final level: every step, a few spots). Find
+        // the longest feasible step by bisection on feasibility alone (no energy evaluations)
+        // and try 0.9 of it before halving from there.
+        double lo = 0.0, hi = 1.0;
+        for (int b = 0; b < options.feasible_bisection; ++b) {
+          const double mid = 0.5 * (lo + hi);
+          (feasible_step(mid, cand2) ? lo : hi) = mid;
+        }
+        if (0.9 * lo > 0.5) {
+          t = 0.9 * lo;
+          enew = try_step(t, cand);
+        }
+      }
       if (!(enew <= ecur + 1e-4 * t * slope)) continue;  // Armijo
       // A full step that was accepted: the clamped Hessians overestimate the curvature, so a
       // longer step often does better still (measured: fewer steps per level).

@@ -2,8 +2,9 @@
 // one-vertex-at-a-time relaxation, which converges slowly on smooth, low-frequency distortion).
 // Per-face 6×6 Hessians of the stretch energy in tangent coordinates (finite differences of a
 // frozen quadrature, 10 evaluations per face thanks to rotation invariance), projected to
-// positive definite, assembled into a fixed sparse pattern and solved by a supernodal Cholesky
-// (CHOLMOD). The step is backtracked until every spherical triangle stays positive, the
+// positive semi-definite in chord space (3×3), assembled into a fixed sparse pattern and solved
+// by a supernodal Cholesky (CHOLMOD; nested-dissection order of the vertex graph on large
+// levels). The step is backtracked until every spherical triangle stays positive, the
 // spherical area stays 4π and the energy decreases (Armijo), so the map stays an embedding.
 // (Measured and dropped: reusing a level's first factor to precondition CG on later steps —
 // 20 CG iterations did not reach 1e-2 and the steps were worse than fresh factorizations.)
@@ -46,6 +47,9 @@ struct GlobalNewtonOptions {
   int nested_dissection_vertices = 8192;
   /// After an accepted full step, try 2, 4, 8 times as long while the energy keeps falling.
   bool extrapolate = true;
+  /// When the full step flips a triangle: bisection steps on feasibility alone for the longest
+  /// feasible step, 0.9 of which is tried before halving (0 = plain halving from 1).
+  int feasible_bisection = 6;
   /// Steps in a row (at most) that reuse the last factorization with a new gradient (0 =
   /// refactor at every step: plain projected Newton, the default). Measured at 3 (default
   /// effort): bunny -6 % CPU at 0.7158 instead of 0.7160, but cow 0.4356 -> 0.4336 and horse
