@@ -375,8 +375,16 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   for (std::size_t i = 0; i < n_splits; ++i) {
     if (batch_left == 0) {
       run_queue();
-      batch_left = std::clamp<std::size_t>(
-          static_cast<std::size_t>(ref.n_vertices()) / kBatchDivisor, 1, kMaxBatch);
+      // Before a level without Newton steps (more than newton_max_vertices) the visits run
+      // right after each vsplit: there the one-vertex relaxation must make up for the batch's
+      // poorer starting points (a 548k-face bunny: 1.1M instead of 0.55M relaxation visits,
+      // +11 s of CPU).
+      const double next_level = std::min(next_global, static_cast<double>(n_total));
+      batch_left =
+          next_level > static_cast<double>(options.newton_max_vertices)
+              ? 1
+              : std::clamp<std::size_t>(static_cast<std::size_t>(ref.n_vertices()) / kBatchDivisor,
+                                        1, kMaxBatch);
     }
     --batch_left;
     const Stopwatch split_watch;
