@@ -260,6 +260,11 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
       go.max_iterations = newton_steps;
       go.relative_tolerance = tolerance;
       go.threads = threads;
+      // The chord-space projection drops each face's rotation curvature, so Newton converges
+      // only linearly; at the most thorough effort the exact 6×6 projection is kept: its last
+      // level converges to where scaled and translated copies agree to 1e-9 (the knight test in
+      // tests/holes/test_scale_invariance.cpp), the chord-space one to 1e-4 only.
+      go.chord_space_projection = options.effort < 5;
       const auto gs = detail::global_newton(gp, stretch, go);
       r.global_newton_iterations += gs.iterations;
       r.seconds_newton_hessians += gs.seconds_hessian;
@@ -391,12 +396,26 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
     ref.refine();
     const Index vt = ref.n_vertices() - 1;
     const Vsplit& vs = pm.vsplits[i];
-    const Vec3& s = sph[vs.vs];
-    Vec3 dir = s.cross(tangent_toward(s, sph[vs.vr]) - tangent_toward(s, sph[vs.vl]));
-    if (dir.norm() < 1e-12) dir = -(tangent_toward(s, sph[vs.vr]) + tangent_toward(s, sph[vs.vl]));
-    if (dir.norm() > 0.0) dir.normalize();
-    relaxer.gather(vt, ref.vertex_faces(vt), ref.faces(), pos.data(), sph.data(), weight.data());
-    const Vec3 p = detail::kernel_point(relaxer, s, dir);
+    auto place = [&] {
+      const Vec3& s = sph[vs.vs];
+      Vec3 dir = s.cross(tangent_toward(s, sph[vs.vr]) - tangent_toward(s, sph[vs.vl]));
+      if (dir.norm() < 1e-12)
+        dir = -(tangent_toward(s, sph[vs.vr]) + tangent_toward(s, sph[vs.vl]));
+      if (dir.norm() > 0.0) dir.normalize();
+      relaxer.gather(vt, ref.vertex_faces(vt), ref.faces(), pos.data(), sph.data(), weight.data());
+      return detail::kernel_point(relaxer, s, dir);
+    };
+    Vec3 p = place();
+    if (p.squaredNorm() == 0.0 && !queue.empty()) {
+      // The ring's kernel is empty (numerically) because vertices near the split are still
+      // waiting for their visits (slivers placed next to each other in one batch): undo the
+      // split, run the batch's visits, and place again, as the serial order would have.
+      ref.coarsen();
+      run_queue();
+      batch_left = 0;
+      ref.refine();
+      p = place();
+    }
     if (p.squaredNorm() == 0.0)
       throw_numerical_error(name + ": no point found in the kernel of vertex split " +
                             std::to_string(i) + " (please report this mesh)");
