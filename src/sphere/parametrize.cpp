@@ -118,12 +118,17 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
                         " vertices) does not belong to this mesh (" +
                         std::to_string(mesh.n_vertices()) + " vertices)");
   Schedule sch = schedule_for(options.effort);
+  if (options.reproducible) {
+    sch.level_newton = sch.final_newton = 300;
+    sch.level_tolerance = sch.final_tolerance = 1e-9;
+  }
   if (options.global_growth > 1.0) sch.growth = options.global_growth;
   if (options.final_threshold > 0.0) sch.final_threshold = options.final_threshold;
   if (options.local_rounds >= 0) sch.local_rounds = options.local_rounds;
   if (options.level_newton_iterations >= 0) sch.level_newton = options.level_newton_iterations;
   if (options.final_newton_iterations >= 0) sch.final_newton = options.final_newton_iterations;
   if (options.final_tolerance > 0.0) sch.final_tolerance = options.final_tolerance;
+  if (options.level_tolerance > 0.0) sch.level_tolerance = options.level_tolerance;
   StretchOptions stretch = options.stretch;
   // The optimization integrates more coarsely than the final measurement (which uses
   // options.stretch as given): the difference is a few per mille on large pieces only.
@@ -260,6 +265,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
       go.max_iterations = newton_steps;
       go.relative_tolerance = tolerance;
       go.threads = threads;
+      go.smooth_line_search = options.smooth_line_search || options.reproducible;
       const auto gs = detail::global_newton(gp, stretch, go);
       r.global_newton_iterations += gs.iterations;
       r.seconds_newton_hessians += gs.seconds_hessian;

@@ -209,6 +209,12 @@ FaceStretch face_stretch_impl(const MeshTriangle& m, const Vec3& a, const Vec3& 
     f.w = n.dot(f.q);
     integrate_piece(v[i], f, v[k], n, m, options, metric, 0, force0, &deep0, acc);
     integrate_piece(f, v[j], v[k], n, m, options, metric, 0, force1, &deep1, acc);
+  } else if (split && plan_in && plan_in->continuous && (x > 0.0 || y > 0.0)) {
+    // The planned foot left the edge AB (an angle at A or B became obtuse): its limit, the
+    // foot at B (x -> 0) or at A (y -> 0), where one half is the whole triangle and the other
+    // vanishes, so the planned quadrature stays continuous across the edge's end.
+    integrate_piece(v[i], v[j], v[k], n, m, options, metric, 0, y > 0.0 ? force0 : force1, &deep0,
+                    acc);
   } else if (split) {
     acc.energy = acc.plain = acc.linf = kInf;  // the planned split no longer exists
   } else {

@@ -1,6 +1,7 @@
 // Stretch metric (§3.4) and the embedding-preserving optimizer on procedural shapes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -165,6 +166,41 @@ TEST(Stretch, PlannedAndPrecomputedEvaluationsMatchFaceStretch) {
   }
   EXPECT_GT(unsubdivided, 20);
   EXPECT_GT(subdivided, 20);
+}
+
+// The smooth line search of the all-vertex Newton steps (issue 6) evaluates a face with the
+// quadrature planned at the step's start. When the planned split's foot leaves its edge (an
+// angle at the edge's end turns obtuse) the energy was infinite; a `continuous` plan takes the
+// limit instead, so the planned energy has no jump along a path across that point.
+TEST(Stretch, ContinuousPlanHasNoJumpWhereTheSplitFootLeavesItsEdge) {
+  StretchOptions o;
+  const Vec3 p0(0, 0, 0), p1(1, 0, 0), p2(0.5, 0.8, 0);
+  const detail::MeshTriangleData m = detail::mesh_triangle(p0, p1, p2);
+  const Vec3 a = Vec3(-0.1, 0, 1).normalized(), b = Vec3(0.1, 0, 1).normalized();
+  auto corner = [](double cx) { return Vec3(cx, 0.08, 1).normalized(); };
+  detail::FaceStretchPlan plan = detail::plan_face_stretch(m, a, b, corner(0.06), o);
+  ASSERT_TRUE(plan.split);
+  plan.continuous = true;
+  detail::FaceStretchPlan strict = plan;
+  strict.continuous = false;
+  std::vector<double> e;
+  int beyond = 0;  // positions where the foot has left the edge (strict plan: infinite)
+  for (double cx = 0.06; cx <= 0.14 + 1e-12; cx += 0.0005) {
+    const Vec3 c = corner(cx);
+    ASSERT_TRUE(is_positive_spherical_triangle(a, b, c));
+    e.push_back(detail::face_stretch_planned(m, a, b, c, o, nullptr, plan).energy);
+    ASSERT_TRUE(std::isfinite(e.back())) << cx;
+    if (!std::isfinite(detail::face_stretch_planned(m, a, b, c, o, nullptr, strict).energy))
+      ++beyond;
+  }
+  ASSERT_GT(beyond, 20);                               // the path does cross
+  ASSERT_LT(beyond, static_cast<int>(e.size()) - 20);  // ... from inside the edge
+  std::vector<double> d;
+  for (std::size_t i = 1; i < e.size(); ++i) d.push_back(std::abs(e[i] - e[i - 1]));
+  std::vector<double> sorted = d;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  for (std::size_t i = 0; i < d.size(); ++i) EXPECT_LT(d[i], 3.0 * median) << "step " << i;
 }
 
 TEST(Stretch, RejectsBadInput) {

@@ -72,6 +72,18 @@ struct SphereParamOptions {
   int final_newton_iterations = -1;
   /// ... and its stopping tolerance on the relative energy decrease per step (0 = effort's).
   double final_tolerance = 0.0;
+  /// The same tolerance for the intermediate relaxations (0 = effort's).
+  double level_tolerance = 0.0;
+  /// All-vertex Newton line searches evaluate the integration planned at the step's start (a
+  /// smooth function) instead of the adaptive integration, whose jumps stall the steps; the
+  /// plans are kept once a step gains < 1e-3. Off by default: at the default tolerances it
+  /// changes nothing measurable but the trajectory (docs/robustness.md).
+  bool smooth_line_search = false;
+  /// Issue 6's scale/position invariance, as far as it goes (docs/robustness.md): the smooth
+  /// line search, and every level converged to a relative gain of 1e-9 (at most 300 steps;
+  /// explicit tolerance/step overrides still win). Measured at effort 2: bunny-7k agrees to
+  /// 1.5e-10 under ×1e-6, ×1e6, +1e6, cow to 1.9e-5, knight to 5.5e-6; costs 6–10× the time.
+  bool reproducible = false;
   /// Levels with more vertices than this replace the all-vertex Newton steps by a one-vertex
   /// priority-queue relaxation (up to 4 visits per vertex): the sparse Cholesky grows like
   /// n^1.5 and dominates beyond ~200k vertices, while coarse-to-fine has already fixed the

@@ -317,6 +317,33 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     for (double x : fe) e += x;  // fixed order: independent of the thread count
     return std::isfinite(e) ? e : kInf;
   };
+  // smooth_line_search: the adaptive quadrature of face_stretch jumps where a face's split edge
+  // or subdivision depth changes (knight: +1.7e-5 of the energy); a line search on it stalls at
+  // such a jump (steps halved to t = 1e-9 at a constant Newton decrement of 1.3e-5) and where it
+  // stalls depends on the last bits of the input. Steps then evaluate the quadrature planned at
+  // their starting point, the function the gradient and Hessian differentiate; once a step gains
+  // little the plans are kept for the rest of the call, so the steps converge on one smooth
+  // function instead of cycling between two quadratures.
+  std::vector<FaceStretchPlan> plans(options.smooth_line_search ? nf : 0);
+  bool plans_frozen = false;
+  auto make_plans = [&](const Vec3* s) {
+    parallel_faces(nf, threads, [&](Index f) {
+      const Face& t = faces[f];
+      plans[f] = plan_face_stretch(mesh_tri[f], s[t[0]], s[t[1]], s[t[2]], stretch, metric(f));
+      plans[f].continuous = true;
+    });
+  };
+  auto total_planned = [&](const Vec3* s) {
+    parallel_faces(nf, threads, [&](Index f) {
+      const Face& t = faces[f];
+      fe[f] = pr.face_weight[f] * face_stretch_planned(mesh_tri[f], s[t[0]], s[t[1]], s[t[2]],
+                                                       stretch, metric(f), plans[f])
+                                      .energy;
+    });
+    double e = 0.0;
+    for (double x : fe) e += x;
+    return std::isfinite(e) ? e : kInf;
+  };
 
   std::vector<Vec3> U(nv), W(nv), cand(nv), cand2(nv);
   std::vector<Vec6> grad(nf);
@@ -357,6 +384,11 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
   for (int it = 0; it < options.max_iterations;) {
     Stopwatch hessian_watch;
     const bool fresh = need_fresh;
+    if (options.smooth_line_search) {
+      if (!plans_frozen) make_plans(pr.sphere);
+      ecur = total_planned(pr.sphere);
+      if (!std::isfinite(ecur)) break;
+    }
     if (fresh) {
       for (Index v = 0; v < nv; ++v) tangent_basis(pr.sphere[v], U[v], W[v]);
     } else {
@@ -456,7 +488,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
         area += spherical_triangle_area(out[tf[0]], out[tf[1]], out[tf[2]]);
       }
       if (std::abs(area - kFourPi) > 1e-6 * kFourPi) return kInf;
-      return total(out.data());
+      return options.smooth_line_search ? total_planned(out.data()) : total(out.data());
     };
     bool accepted = false;
     double rel = 0.0;
@@ -491,6 +523,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
       continue;
     }
     ++it;
+    if (options.smooth_line_search && rel < options.freeze_plans_below) plans_frozen = true;
     stale_run = fresh ? 0 : stale_run + 1;
     if (fresh) fresh_rel = rel;
     const bool small = rel < options.relative_tolerance &&
@@ -507,7 +540,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     }
     prev_rel = rel;
   }
-  st.energy_after = ecur;
+  st.energy_after = options.smooth_line_search ? total(pr.sphere) : ecur;
   return st;
 }
 

@@ -33,6 +33,12 @@ struct GlobalNewtonOptions {
   /// Stop when an accepted step lowers the energy by less than this fraction.
   double relative_tolerance = 1e-4;
   int threads = 1;
+  /// Line searches on the quadrature planned at the step's start (smooth along the step)
+  /// instead of the adaptive one, which jumps (global_newton.cpp); off = the adaptive one.
+  bool smooth_line_search = false;
+  /// ... and, once a step lowers the energy by less than this fraction, the plans are kept for
+  /// the rest of the call.
+  double freeze_plans_below = 1e-3;
   /// Face Hessians from 10 energy evaluations (rotation invariance, see global_newton.cpp)
   /// instead of 28; only without a metric.
   bool reduced_hessian = true;

@@ -14,6 +14,9 @@ struct FaceStretchPlan {
   int split_edge = 0;  // corners (e, e+1) are split from corner e+2 (mod 3)
   bool split = true;
   int depth[2] = {0, 0};  // uniform subdivision depth of each half (depth[0] if not split)
+  // The split's foot left the split edge: false = infinite energy, true = its limit at the
+  // edge's end (one half is the whole triangle), which keeps the energy continuous.
+  bool continuous = false;
 };
 
 // What face_stretch needs of the mesh triangle (scaled positions p0, p1, p2): computed once per
