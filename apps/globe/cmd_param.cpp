@@ -1,6 +1,6 @@
-// `globe param MESH -o PREFIX [--effort N] [--threads N] [--seed N] [--json] [--quiet]`:
-// spherical parametrization (paper §3, sphere/parametrize.h). Writes PREFIX.sphere.obj (the
-// input's faces in input order, every vertex replaced by its unit-sphere point) and PREFIX.ply
+// `globe param MESH -o PREFIX [--effort N] [--reproducible] [--threads N] [--seed N] [--json]
+// [--quiet]`: spherical parametrization (paper §3, sphere/parametrize.h). Writes PREFIX.sphere.obj
+// (the input's faces in input order, every vertex replaced by its unit-sphere point) and PREFIX.ply
 // (the input mesh with per-vertex float properties sx sy sz; for an input with holes the closed
 // mesh: input vertices and faces, then the added ones), both atomically.
 #include <unistd.h>
@@ -24,6 +24,7 @@ struct ParamArgs {
   std::string input;
   std::string output;
   int effort = 2;
+  bool reproducible = false;
   int threads = 0;
   std::uint64_t seed = 1;
   std::string method = "newton";
@@ -79,6 +80,7 @@ void run_param(const ParamArgs& a) {
 
   SphereParamOptions o;
   o.effort = a.effort;
+  o.reproducible = a.reproducible;
   o.threads = a.threads;
   o.seed = a.seed;
   o.stretch.hole_face_weight = a.pipeline.hole_weight;
@@ -135,6 +137,7 @@ void run_param(const ParamArgs& a) {
     j["vertices"] = mesh.n_vertices();
     j["faces"] = mesh.n_faces();
     j["effort"] = a.effort;
+    j["reproducible"] = a.reproducible;
     j["method"] = a.method;
     j["seed"] = a.seed;
     j["stretch_efficiency"] = r.stretch_efficiency;
@@ -190,6 +193,9 @@ void register_param_command(CLI::App& app) {
       ->required();
   sub->add_option("--effort", args->effort, "Time/quality trade-off 0..5 (default 2)")
       ->check(CLI::Range(0, 5));
+  sub->add_flag("--reproducible", args->reproducible,
+                "Converge every level to 1e-9 on a smooth quadrature, so scaled/translated copies "
+                "agree much more closely (6-10x the time; docs/robustness.md)");
   sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--seed", args->seed, "Random seed (results are deterministic for a seed)");

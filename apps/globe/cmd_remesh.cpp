@@ -36,6 +36,7 @@ struct RemeshArgs {
   std::string param;
   bool modulate_metric = false;
   int effort = 2;
+  bool reproducible = false;
   std::uint64_t seed = 1;
   std::int64_t samples = RemeshOptions{}.compare.samples;
   bool no_metrics = false;
@@ -150,6 +151,7 @@ void run_remesh(const RemeshArgs& a) {
     mesh = pin.mesh;
     SphereParamOptions po;
     po.effort = a.effort;
+    po.reproducible = a.reproducible;
     po.seed = a.seed;
     po.stretch.hole_face_weight = a.pipeline.hole_weight;
     po = remesh_param_options(o, po);
@@ -294,6 +296,8 @@ void register_remesh_command(CLI::App& app) {
                 "modulated by the domain map) instead of S->M; ignored with --param");
   sub->add_option("--effort", args->effort, "Parametrization effort 0..5 (default 2)")
       ->check(CLI::Range(0, 5));
+  sub->add_flag("--reproducible", args->reproducible,
+                "Parametrize with SphereParamOptions::reproducible (see globe param --help)");
   sub->add_option("--seed", args->seed, "Random seed (parametrization and metric samples)");
   sub->add_option("--samples", args->samples,
                   "Samples per side for PSNR (default 500000: within 0.02 dB of 10^6)")

@@ -6,7 +6,8 @@
 // or translation; at the default effort the efficiency still moves by about the final level's
 // stopping tolerance (1e-4) because the optimizer stops where ulp-level differences leave it. The
 // translation by 1e6 that broke session 1's optimizer (0.031 instead of 0.272) is now tested; the
-// strict 1e-6 requirement holds at effort 5 on the knight (KnightAgreesTo1e6AtEffort5).
+// strict 1e-6 requirement holds at effort 5 on the knight (KnightAgreesTo1e6AtEffort5), and
+// SphereParamOptions::reproducible meets it on bunny-7k (Bunny7kReproducibleAgreesTo1e8).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -112,6 +113,26 @@ TEST(ScaleInvariance, KnightAgreesTo1e6AtEffort5) {
   const double reference = efficiency(knight, 5);
   for (const Case& c : kIssueCases)
     EXPECT_NEAR(efficiency(transformed(knight, c.scale, c.offset), 5), reference, 1e-6) << c.what;
+}
+
+// SphereParamOptions::reproducible: Newton line searches on the planned (smooth) quadrature and
+// every level converged to 1e-9. At the default effort bunny-7k's copies spread 6e-7 (knight
+// 8.5e-4: their steps stall at different jumps of the adaptive quadrature); reproducible ones
+// agree to 1e-9 in all four cases (measured; docs/robustness.md; 1e-8 asserted, so the default's
+// 6e-7 would fail), with a higher efficiency (0.70806 instead of 0.70765). The knight is not a good
+// case here: its × 1e6 + (1e6, -1e6, 1e6) copy ends in another minimum even so (1.9e-4 away).
+TEST(ScaleInvariance, Bunny7kReproducibleAgreesTo1e8) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  const Mesh bunny = read_mesh(test::shared_models_dir() / "bunny-7k.obj");
+  SphereParamOptions o;
+  o.threads = 1;
+  o.reproducible = true;
+  const double reference = parametrize_sphere(bunny, o).stretch_efficiency;
+  EXPECT_GT(reference, efficiency(bunny, SphereParamOptions{}.effort));
+  for (const Case& c : kIssueCases)
+    EXPECT_NEAR(parametrize_sphere(transformed(bunny, c.scale, c.offset), o).stretch_efficiency,
+                reference, 1e-8)
+        << c.what;
 }
 
 }  // namespace

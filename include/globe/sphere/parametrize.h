@@ -81,8 +81,9 @@ struct SphereParamOptions {
   bool smooth_line_search = false;
   /// Issue 6's scale/position invariance, as far as it goes (docs/robustness.md): the smooth
   /// line search, and every level converged to a relative gain of 1e-9 (at most 300 steps;
-  /// explicit tolerance/step overrides still win). Measured at effort 2: bunny-7k agrees to
-  /// 1.5e-10 under ×1e-6, ×1e6, +1e6, cow to 1.9e-5, knight to 5.5e-6; costs 6–10× the time.
+  /// explicit tolerance/step overrides still win). Measured at effort 2 under ×1e-6, ×1e6 and
+  /// translations by 1e6: bunny-7k agrees to 1e-9, bunny to 1.8e-7, cow to 1.9e-5, but one knight
+  /// copy ends in another minimum (1.9e-4); costs 4–9× the CPU time.
   bool reproducible = false;
   /// Levels with more vertices than this replace the all-vertex Newton steps by a one-vertex
   /// priority-queue relaxation (up to 4 visits per vertex): the sparse Cholesky grows like
