@@ -7,6 +7,8 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -53,6 +55,11 @@ Schedule schedule_for(int effort) {
 // before each level's Newton steps: a few spots that insertion left nearly degenerate would
 // otherwise force every global step to backtrack (bunny: t = 1/8 instead of 1).
 constexpr double kHealDensityFactor = 3.0;
+
+// Insertion batches: #V / kBatchDivisor vsplits (at least 1, at most kMaxBatch) are applied
+// before their queued vertex visits run (see the insertion loop).
+constexpr std::size_t kBatchDivisor = 64;
+constexpr std::size_t kMaxBatch = 1024;
 
 Vec3 tangent_toward(const Vec3& s, const Vec3& q) {
   const Vec3 t = q - q.dot(s) * s;
@@ -175,13 +182,6 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   SphereParamResult r;
   const int visit_iterations = options.newton_iterations > 0 ? options.newton_iterations : 1;
   const FaceMetric* metric_data = nullptr;
-  auto optimize_one = [&](Index v) {
-    relaxer.gather(v, ref.vertex_faces(v), ref.faces(), pos.data(), sph.data(), weight.data(),
-                   metric_data);
-    const auto o = relaxer.optimize(sph[v], visit_iterations);
-    ++r.vertex_visits;
-    if (o.moved) sph[v] = o.point;
-  };
   const int threads = options.threads > 0
                           ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -290,9 +290,110 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   global(1.0, sch.level_newton, sch.level_tolerance);
   double next_global = 4.0 * sch.growth;
   std::vector<Index> nbrs;
+  // Insertion in batches: each vsplit is applied and its new vertex placed in the kernel of its
+  // ring at once (serially, cheap); the vertex visits that follow (new vertex, its ring, new
+  // vertex again: one "task" per vsplit) are queued and run at the end of the batch, in the
+  // batch's final topology. The tasks are scheduled into rounds: a task goes one round after
+  // the latest earlier task that wrote a vertex of the closed 1-ring of any vertex it writes,
+  // so the tasks of one round neither read nor write each other's vertices, and running a
+  // round's tasks in parallel (each task's visits in order) gives exactly what running the
+  // queue in order gives — the same map for any thread count.
+  std::vector<Index> queue;             // the visits, task after task
+  std::vector<std::size_t> task_start;  // task t = queue[task_start[t], task_start[t + 1])
+  std::vector<int> last_round(n_total, -1);
+  std::vector<int> round_of;
+  std::vector<int> by_round;
+  std::vector<int> round_start;
+  std::vector<std::unique_ptr<detail::VertexRelaxer>> worker_relaxers;
+  const bool parallel_visits = threads > 1 && options.method == VertexOptimizer::Newton;
+  std::optional<tbb::task_arena> arena;
+  if (parallel_visits) {
+    arena.emplace(threads);
+    for (int w = 0; w < threads + 1; ++w)
+      worker_relaxers.push_back(
+          std::make_unique<detail::VertexRelaxer>(stretch, options.method, 4, options.seed));
+  }
+  auto visit_with = [&](detail::VertexRelaxer& rx, Index v) {
+    rx.gather(v, ref.vertex_faces(v), ref.faces(), pos.data(), sph.data(), weight.data(),
+              metric_data);
+    const auto o = rx.optimize(sph[v], visit_iterations);
+    if (o.moved) sph[v] = o.point;
+  };
+  auto run_task = [&](detail::VertexRelaxer& rx, int t) {
+    for (std::size_t q = task_start[t]; q < task_start[t + 1]; ++q) visit_with(rx, queue[q]);
+  };
+  auto run_queue = [&]() {
+    if (queue.empty()) return;
+    const Stopwatch queue_watch;
+    r.vertex_visits += static_cast<std::int64_t>(queue.size());
+    task_start.push_back(queue.size());
+    const int n_tasks = static_cast<int>(task_start.size()) - 1;
+    if (!parallel_visits) {
+      for (Index v : queue) visit_with(relaxer, v);
+    } else {
+      round_of.resize(n_tasks);
+      int n_rounds = 0;
+      for (int t = 0; t < n_tasks; ++t) {
+        int rd = -1;
+        for (std::size_t q = task_start[t]; q < task_start[t + 1]; ++q)
+          for (Index f : ref.vertex_faces(queue[q]))
+            for (Index u : ref.faces()[f]) rd = std::max(rd, last_round[u]);
+        ++rd;
+        for (std::size_t q = task_start[t]; q < task_start[t + 1]; ++q) last_round[queue[q]] = rd;
+        round_of[t] = rd;
+        n_rounds = std::max(n_rounds, rd + 1);
+      }
+      round_start.assign(static_cast<std::size_t>(n_rounds) + 1, 0);
+      for (int rd : round_of) ++round_start[rd + 1];
+      for (int k = 0; k < n_rounds; ++k) round_start[k + 1] += round_start[k];
+      by_round.resize(n_tasks);
+      {
+        std::vector<int> fill(round_start.begin(), round_start.end() - 1);
+        for (int t = 0; t < n_tasks; ++t) by_round[fill[round_of[t]]++] = t;
+      }
+      for (Index v : queue) last_round[v] = -1;
+      for (int k = 0; k < n_rounds; ++k) {
+        const int lo = round_start[k], hi = round_start[k + 1];
+        if (hi - lo < 4) {
+          for (int j = lo; j < hi; ++j) run_task(relaxer, by_round[j]);
+          continue;
+        }
+        arena->execute([&] {
+          tbb::parallel_for(
+              tbb::blocked_range<int>(lo, hi, 1), [&](const tbb::blocked_range<int>& br) {
+                const int slot =
+                    std::clamp(tbb::this_task_arena::current_thread_index(), 0, threads);
+                detail::VertexRelaxer& rx = *worker_relaxers[static_cast<std::size_t>(slot)];
+                for (int j = br.begin(); j < br.end(); ++j) run_task(rx, by_round[j]);
+              });
+        });
+      }
+    }
+    queue.clear();
+    task_start.clear();
+    r.seconds_insertion += queue_watch.seconds();
+  };
+  // Vsplits per batch: a small fraction of the current vertex count, so few vertices of a batch
+  // are placed next to a not yet optimized neighbour.
+  std::size_t batch_left = 0;
   const std::size_t n_splits = pm.vsplits.size();
   report_progress(progress, "param", 0.0);
   for (std::size_t i = 0; i < n_splits; ++i) {
+    if (batch_left == 0) {
+      run_queue();
+      // Before a level without Newton steps (more than newton_max_vertices) the visits run
+      // right after each vsplit: there the one-vertex relaxation must make up for the batch's
+      // poorer starting points (a 548k-face bunny: 1.1M instead of 0.55M relaxation visits,
+      // +11 s of CPU).
+      const double next_level = std::min(next_global, static_cast<double>(n_total));
+      batch_left =
+          next_level > static_cast<double>(options.newton_max_vertices)
+              ? 1
+              : std::clamp<std::size_t>(static_cast<std::size_t>(ref.n_vertices()) / kBatchDivisor,
+                                        1, kMaxBatch);
+    }
+    --batch_left;
+    const Stopwatch split_watch;
     ref.refine();
     const Index vt = ref.n_vertices() - 1;
     const Vsplit& vs = pm.vsplits[i];
@@ -307,24 +408,29 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
                             std::to_string(i) + " (please report this mesh)");
     sph[vt] = p;
     update_metric(static_cast<Index>(face_metric.size()));
-    // Optimize the new vertex and its ring.
+    // Queue the new vertex and its ring (one task).
+    task_start.push_back(queue.size());
     nbrs.clear();
     for (Index f : ref.vertex_faces(vt))
       for (Index u : ref.faces()[f])
         if (u != vt) nbrs.push_back(u);
     std::sort(nbrs.begin(), nbrs.end());
     nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
-    optimize_one(vt);
+    queue.push_back(vt);
     for (int round = 0; round < sch.local_rounds; ++round) {
-      for (Index u : nbrs) optimize_one(u);
-      optimize_one(vt);
+      for (Index u : nbrs) queue.push_back(u);
+      queue.push_back(vt);
     }
+    r.seconds_insertion += split_watch.seconds();
     if (ref.n_vertices() >= next_global && ref.n_vertices() < n_total) {
+      run_queue();
+      batch_left = 0;
       global(1.0, sch.level_newton, sch.level_tolerance);
       next_global *= sch.growth;
     }
     if ((i & 255) == 0) report_progress(progress, "param", double(i) / double(n_splits));
   }
+  run_queue();
   global(sch.final_threshold, sch.final_newton, sch.final_tolerance);
   report_progress(progress, "param", 1.0);
 
