@@ -151,6 +151,7 @@ void run_param(const ParamArgs& a) {
     j["global_newton_iterations"] = r.global_newton_iterations;
     j["seconds_newton_hessians"] = r.seconds_newton_hessians;
     j["seconds_newton_solves"] = r.seconds_newton_solves;
+    j["seconds_insertion"] = r.seconds_insertion;
     nlohmann::json levels = nlohmann::json::array();
     for (const SphereParamLevel& l : r.levels)
       levels.push_back({{"vertices", l.vertices},
