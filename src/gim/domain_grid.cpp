@@ -58,33 +58,26 @@ std::vector<Vec3> grid_sphere_points(const DomainGrid& grid, const DomainMap& ma
   return out;
 }
 
+void append_split_quad(std::vector<Face>& faces, const Quad& q, bool diagonal_02) {
+  if (diagonal_02) {
+    faces.push_back({q[0], q[1], q[2]});
+    faces.push_back({q[0], q[2], q[3]});
+  } else {
+    faces.push_back({q[0], q[1], q[3]});
+    faces.push_back({q[1], q[2], q[3]});
+  }
+}
+
 std::vector<Face> triangulate_quads(const DomainGrid& grid,
                                     const std::function<bool(Index quad)>& use_diagonal_02) {
   std::vector<Face> tris;
   tris.reserve(2 * grid.quads.size());
-  const int cw = grid.width - 1, ch = grid.height - 1;
-  for (Index q = 0; q < static_cast<Index>(grid.quads.size()); ++q) {
-    const Quad& Q = grid.quads[q];
-    bool d02;
-    if (use_diagonal_02) {
-      d02 = use_diagonal_02(q);
-    } else {
-      int i = q % cw, j = (q / cw) % ch;
-      double n = grid.n;
-      if (grid.type == DomainType::Cube) {
-        d02 = (i + 0.5 - 0.5 * n) * (j + 0.5 - 0.5 * n) > 0;
-      } else {
-        d02 = (i + 0.5 - n) * (j + 0.5 - n) < 0;
-      }
-    }
-    if (d02) {
-      tris.push_back({Q[0], Q[1], Q[2]});
-      tris.push_back({Q[0], Q[2], Q[3]});
-    } else {
-      tris.push_back({Q[0], Q[1], Q[3]});
-      tris.push_back({Q[1], Q[2], Q[3]});
-    }
-  }
+  // The default pattern is grid_cells' (cell k is quad k for the quad domains).
+  std::vector<GridCell> cells;
+  if (!use_diagonal_02) cells = grid_cells(grid);
+  for (Index q = 0; q < static_cast<Index>(grid.quads.size()); ++q)
+    append_split_quad(tris, grid.quads[q],
+                      use_diagonal_02 ? use_diagonal_02(q) : cells[q].default_diagonal_02);
   return tris;
 }
 

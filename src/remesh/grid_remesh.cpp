@@ -62,26 +62,22 @@ GridRemesh build_remesh(const DomainGrid& grid, const SurfaceSamples& samples,
     for (std::size_t k = 0; k < cells.size(); ++k) {
       const GridCell& cell = cells[k];
       const Quad& q = cell.corners;
-      bool d02 = cell.default_diagonal_02;
-      if (cell.inside_face) {
-        // Split along the diagonal that is shorter on the sampled surface (the paper's heuristic
-        // for the cube), or whose midpoint is closer to the surface at the cell's centre.
+      bool d02 = cell.default_diagonal_02;  // kept where it is a domain edge
+      const bool has_center =
+          centers && (options.cell_center_valid.empty() || options.cell_center_valid[k]);
+      if (cell.inside_face && given) {
+        d02 = options.cell_diagonal_02[k] != 0;
+      } else if (cell.inside_face && has_center) {
+        // The diagonal whose midpoint is closer to the surface at the cell's centre.
+        const Vec3& c = options.cell_centers[k];
+        d02 = (0.5 * (P[q[0]] + P[q[2]]) - c).squaredNorm() <=
+              (0.5 * (P[q[1]] + P[q[3]]) - c).squaredNorm();
+      } else if (cell.inside_face) {
+        // The diagonal that is shorter on the sampled surface (the paper's heuristic for the cube).
         d02 = (P[q[0]] - P[q[2]]).squaredNorm() <= (P[q[1]] - P[q[3]]).squaredNorm();
-        if (centers && (options.cell_center_valid.empty() || options.cell_center_valid[k])) {
-          const Vec3& c = options.cell_centers[k];
-          d02 = (0.5 * (P[q[0]] + P[q[2]]) - c).squaredNorm() <=
-                (0.5 * (P[q[1]] + P[q[3]]) - c).squaredNorm();
-        }
-        if (given) d02 = options.cell_diagonal_02[k] != 0;
       }
       diagonals[k] = d02 ? 1 : 0;
-      if (d02) {
-        faces.push_back({q[0], q[1], q[2]});
-        faces.push_back({q[0], q[2], q[3]});
-      } else {
-        faces.push_back({q[0], q[1], q[3]});
-        faces.push_back({q[1], q[2], q[3]});
-      }
+      append_split_quad(faces, q, d02);
     }
   }
 

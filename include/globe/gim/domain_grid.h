@@ -46,6 +46,10 @@ GridCoord domain_to_grid(const DomainGrid& grid, const Vec3& domain_point);
 /// One unit vector per grid sample under `map` (duplicates get bit-identical points).
 std::vector<Vec3> grid_sphere_points(const DomainGrid& grid, const DomainMap& map);
 
+/// Appends the two triangles of quad q (corners in order) to `faces`: split along corners 0–2
+/// (`diagonal_02`) or 1–3, both oriented like the quad.
+void append_split_quad(std::vector<Face>& faces, const Quad& q, bool diagonal_02);
+
 /// Splits every quad into 2 triangles. `use_diagonal_02(q)` returns true to split quad q (index
 /// into grid.quads) along corners 0–2, false for 1–3. Default (empty function): the pattern of
 /// unfolded_grid_triangles (cube: towards the chart centre; flat-octa: along the flat faces'
