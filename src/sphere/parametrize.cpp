@@ -15,6 +15,7 @@
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
 #include "sphere/detail/global_newton.h"
+#include "sphere/detail/parallel.h"
 #include "sphere/detail/relax.h"
 
 namespace globe {
@@ -214,17 +215,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
       farea[f] = weight[f] * fs.mesh_area;
       density[f] = fenergy[f] / std::max(fs.mesh_area, 1e-300);
     };
-    if (threads > 1 && nf >= 4096) {
-      tbb::task_arena arena(threads);
-      arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 1024),
-                          [&](const tbb::blocked_range<Index>& br) {
-                            for (Index f = br.begin(); f < br.end(); ++f) body(f);
-                          });
-      });
-    } else {
-      for (Index f = 0; f < nf; ++f) body(f);
-    }
+    detail::parallel_range(0, nf, nf >= 4096 ? threads : 1, body);
     for (Index f = 0; f < nf; ++f) {
       etot += fenergy[f];
       atot += farea[f];

@@ -1,9 +1,5 @@
 #include "sphere/detail/global_newton.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <Eigen/CholmodSupport>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -11,6 +7,7 @@
 #include <limits>
 
 #include "globe/core/timer.h"
+#include "sphere/detail/parallel.h"
 #include "sphere/detail/stretch_plan.h"
 #include "sphere/detail/tangent_basis.h"
 
@@ -39,38 +36,10 @@ using SpMat = Eigen::SparseMatrix<double>;
 // Faces per chunk of the Hessian loop (see global_newton).
 constexpr Index kChunk = 16384;
 
-template <class F>
-void parallel_range(Index lo, Index hi, int threads, const F& body) {
-  if (threads <= 1) {
-    for (Index f = lo; f < hi; ++f) body(f);
-    return;
-  }
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<Index>(lo, hi, 512),
-        [&](const tbb::blocked_range<Index>& r) {
-          for (Index f = r.begin(); f < r.end(); ++f) body(f);
-        },
-        tbb::simple_partitioner());
-  });
-}
-
+// Face loops below this size run serially (the arena costs more than it saves).
 template <class F>
 void parallel_faces(Index n, int threads, const F& body) {
-  if (threads <= 1 || n < 2048) {
-    for (Index f = 0; f < n; ++f) body(f);
-    return;
-  }
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<Index>(0, n, 512),
-        [&](const tbb::blocked_range<Index>& r) {
-          for (Index f = r.begin(); f < r.end(); ++f) body(f);
-        },
-        tbb::simple_partitioner());
-  });
+  parallel_range(0, n, n < 2048 ? 1 : threads, body);
 }
 
 class ScopedSerialBlas {
