@@ -73,10 +73,10 @@ void run_lod(const LodArgs& a) {
   if (bo.split == CellSplit::CenterSample && std::filesystem::exists(dir / "diagonals.npy")) {
     std::vector<std::int64_t> shape;
     const std::vector<float> d = read_npy(dir / "diagonals.npy", shape);
-    if (d.size() != grid_cells(grid).size())
+    const std::size_t n_cells = grid_cells(grid).size();
+    if (d.size() != n_cells)
       throw_invalid_input((dir / "diagonals.npy").string() + ": " + std::to_string(d.size()) +
-                          " cells, but the report's domain and n have " +
-                          std::to_string(grid_cells(grid).size()));
+                          " cells, but the report's domain and n have " + std::to_string(n_cells));
     for (float v : d) diagonals.push_back(v > 0.5f ? 1 : 0);
     bo.cell_diagonal_02 = diagonals;
   }

@@ -91,6 +91,9 @@ std::vector<GridCell> grid_cells(const DomainGrid& grid) {
     for (int j = 0; j < cells_y; ++j)
       for (int i = 0; i < cells_x; ++i) {
         GridCell cell;
+        cell.chart = c;
+        cell.i = i;
+        cell.j = j;
         const int i1 = wraps ? (i + 1) % grid.width : i + 1;
         cell.corners = {grid.index(c, i, j), grid.index(c, i1, j), grid.index(c, i1, j + 1),
                         grid.index(c, i, j + 1)};

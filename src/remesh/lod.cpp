@@ -52,15 +52,12 @@ std::vector<LodLevel> geometry_image_lod(const DomainGrid& grid, std::span<const
       centers.assign(cells.size(), Vec3::Zero());
       center_valid.assign(cells.size(), 0);
       const bool wraps = grid.type == DomainType::Tetrahedron;
-      const int cells_x = wraps ? level.grid.width : level.grid.width - 1,
-                cells_y = level.grid.height - 1;
       for (std::size_t k = 0; k < cells.size(); ++k) {
-        if (!cells[k].inside_face) continue;
-        const int i = static_cast<int>(k % cells_x), j = static_cast<int>((k / cells_x) % cells_y),
-                  c = static_cast<int>(k / (static_cast<std::size_t>(cells_x) * cells_y));
-        int fi = stride * i + stride / 2;
+        const GridCell& cell = cells[k];
+        if (!cell.inside_face) continue;
+        int fi = stride * cell.i + stride / 2;
         if (wraps) fi %= grid.width;
-        const Index fine = grid.index(c, fi, stride * j + stride / 2);
+        const Index fine = grid.index(cell.chart, fi, stride * cell.j + stride / 2);
         centers[k] = positions[fine];
         center_valid[k] = valid.empty() ? 1 : valid[fine];
       }

@@ -61,6 +61,7 @@ std::vector<Face> triangulate_quads(const DomainGrid& grid,
 /// i+1 wraps to 0).
 struct GridCell {
   Quad corners{};
+  int chart = 0, i = 0, j = 0;  ///< the chart and the corner (i, j) the cell starts at
   /// The cell lies inside one domain face, so either diagonal splits it into two triangles of
   /// that face: false for tetra / octa cells whose default diagonal is an edge of the
   /// tetrahedron or octahedron; true for every cube cell and every flat-octa cell (its domain is
