@@ -388,15 +388,18 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     const Face& t = faces[f];
     mesh_tri[f] = mesh_triangle(pr.positions[t[0]], pr.positions[t[1]], pr.positions[t[2]]);
   });
-  auto total = [&](const Vec3* s) {
-    parallel_faces(nf, threads, [&](Index f) {
-      const Face& t = faces[f];
-      fe[f] = pr.face_weight[f] *
-              face_stretch(mesh_tri[f], s[t[0]], s[t[1]], s[t[2]], stretch, metric(f)).energy;
-    });
+  // The weighted sum of face_energy(f) over the faces (kInf if not finite).
+  auto sum_faces = [&](const auto& face_energy) {
+    parallel_faces(nf, threads, [&](Index f) { fe[f] = pr.face_weight[f] * face_energy(f); });
     double e = 0.0;
     for (double x : fe) e += x;  // fixed order: independent of the thread count
     return std::isfinite(e) ? e : kInf;
+  };
+  auto total = [&](const Vec3* s) {
+    return sum_faces([&](Index f) {
+      const Face& t = faces[f];
+      return face_stretch(mesh_tri[f], s[t[0]], s[t[1]], s[t[2]], stretch, metric(f)).energy;
+    });
   };
   // smooth_line_search: the adaptive quadrature of face_stretch jumps where a face's split edge
   // or subdivision depth changes (knight: +1.7e-5 of the energy); a line search on it stalls at
@@ -415,15 +418,12 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     });
   };
   auto total_planned = [&](const Vec3* s) {
-    parallel_faces(nf, threads, [&](Index f) {
+    return sum_faces([&](Index f) {
       const Face& t = faces[f];
-      fe[f] = pr.face_weight[f] * face_stretch_planned(mesh_tri[f], s[t[0]], s[t[1]], s[t[2]],
-                                                       stretch, metric(f), plans[f])
-                                      .energy;
+      return face_stretch_planned(mesh_tri[f], s[t[0]], s[t[1]], s[t[2]], stretch, metric(f),
+                                  plans[f])
+          .energy;
     });
-    double e = 0.0;
-    for (double x : fe) e += x;
-    return std::isfinite(e) ? e : kInf;
   };
 
   std::vector<Vec3> U(nv), W(nv), cand(nv), cand2(nv);
