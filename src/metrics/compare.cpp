@@ -14,23 +14,12 @@
 #include <vector>
 
 #include "globe/core/error.h"
+#include "globe/core/random.h"
 #include "globe/core/timer.h"
 #include "globe/metrics/triangle_bvh.h"
 
 namespace globe {
 namespace {
-
-// splitmix64: tiny, fast, and good enough to place samples inside triangles.
-struct SplitMix {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
 
 void check_faces(const Mesh& m, const char* role) {
   const auto nv = static_cast<std::size_t>(m.n_vertices());

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "globe/core/error.h"
+#include "globe/core/random.h"
 #include "globe/core/timer.h"
 #include "globe/gim/domain_grid.h"
 #include "globe/metrics/stretch_dm.h"
@@ -40,16 +41,9 @@ std::vector<Mat3> orientation_starts(int count) {
   out.push_back(Mat3::Identity());
   // Shoemake's uniform random rotations from a fixed splitmix64 stream: deterministic, spread
   // over SO(3), independent of the mesh.
-  std::uint64_t state = 0x9E3779B97F4A7C15ull;
-  auto next = [&state] {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return static_cast<double>(z >> 11) * 0x1.0p-53;
-  };
+  SplitMix rng{0x9E3779B97F4A7C15ull};
   while (static_cast<int>(out.size()) < count) {
-    const double u1 = next(), u2 = next(), u3 = next();
+    const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
     const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
     const Eigen::Quaterniond q(a * std::sin(2 * kPi * u2), a * std::cos(2 * kPi * u2),
                                b * std::sin(2 * kPi * u3), b * std::cos(2 * kPi * u3));
