@@ -217,7 +217,6 @@ void run_remesh(const RemeshArgs& a) {
   writer.wait();
   if (write_error) std::rethrow_exception(write_error);
   if (compare_error) std::rethrow_exception(compare_error);
-  o.metrics = metrics;
 
   nlohmann::json j;
   j["input"] = a.input;
@@ -260,7 +259,7 @@ void run_remesh(const RemeshArgs& a) {
                         {"start", ot.start}};
   }
   j["split"] = cell_split_name(o.split);
-  if (o.metrics) {
+  if (metrics) {
     auto num = [](double v) {
       return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
     };
@@ -289,7 +288,7 @@ void run_remesh(const RemeshArgs& a) {
     std::printf("  stretch efficiency S->M %.3f, D->S %.3f, D->M %.3f\n",
                 j["stretch_efficiency_sm"].get<double>(), r.stretch_efficiency_ds,
                 r.stretch_dm.efficiency);
-    if (o.metrics)
+    if (metrics)
       std::printf("  PSNR %.2f dB (rms %.4g, hausdorff %.4g, bbox diagonal %.4g)\n",
                   r.accuracy.psnr_db, r.accuracy.rms_symmetric, r.accuracy.hausdorff,
                   r.accuracy.bbox_diagonal);
