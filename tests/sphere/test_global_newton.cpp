@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "../../src/sphere/detail/global_newton.h"
@@ -67,6 +68,33 @@ TEST(GlobalNewton, OrderingsAndProjectionsReachTheSameMinimum) {
   }
   EXPECT_NEAR(a.stats.energy_after, b.stats.energy_after, 1e-6 * a.stats.energy_after);
   EXPECT_NEAR(a.stats.energy_after, c.stats.energy_after, 1e-5 * a.stats.energy_after);
+}
+
+// Session 5 (docs/robustness.md): the projected Hessian converges only linearly, because each
+// face's clamped indefinite part cancels only in the sum; the exact end phase
+// (exact_hessian_below: the unprojected assembled Hessian + ‖g‖·I, central mixed differences)
+// converges quadratically on a smooth problem and reaches at least as low an energy.
+TEST(GlobalNewton, ExactEndPhaseConvergesInFewerSteps) {
+  Mesh m = shapes::icosphere(3);  // 642 vertices
+  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y() + 0.3 * p.x() * p.x(), 0.7 * p.z());
+  detail::GlobalNewtonOptions projected;
+  projected.max_iterations = 200;
+  projected.relative_tolerance = 1e-13;
+  projected.threads = 1;
+  detail::GlobalNewtonOptions exact = projected;
+  exact.exact_hessian_below = 1e-2;
+  const NewtonRun converged = run(m, projected);
+  projected.max_iterations = exact.max_iterations = 8;
+  const NewtonRun a = run(m, projected), b = run(m, exact);
+  const double e_min = converged.stats.energy_after;
+  std::printf(
+      "projected: %d steps to %.15g, 8 steps %.3e above; exact: 8 steps (%d exact, %d failed) "
+      "%.3e\n",
+      converged.stats.iterations, e_min, a.stats.energy_after / e_min - 1.0, b.stats.exact_attempts,
+      b.stats.exact_failures, b.stats.energy_after / e_min - 1.0);
+  EXPECT_GT(b.stats.exact_attempts, b.stats.exact_failures);
+  EXPECT_LT(b.stats.energy_after, e_min * (1.0 + 1e-11));
+  EXPECT_GT(a.stats.energy_after, e_min * (1.0 + 1e-9));
 }
 
 TEST(GlobalNewton, NestedDissectionIsThreadIndependent) {

@@ -205,7 +205,7 @@ bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], co
 // H null: the gradient only (6 evaluations).
 bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
                               double weight, const StretchOptions& stretch, Vec6& g, Mat6* H,
-                              bool project) {
+                              bool project, Mat6* exact = nullptr, bool central_mixed = false) {
   static constexpr int kEdge[3][2] = {{0, 1}, {1, 2}, {2, 0}};
   double c[3];
   for (int m = 0; m < 3; ++m) c[m] = (s[kEdge[m][0]] - s[kEdge[m][1]]).squaredNorm();
@@ -258,9 +258,27 @@ bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3],
     if (!std::isfinite(x)) return false;
   Eigen::Matrix3d He;
   for (int m = 0; m < 3; ++m) He(m, m) = (ep[m] - 2.0 * e0 + em[m]) / (d[m] * d[m]);
-  He(0, 1) = He(1, 0) = (e01 - ep[0] - ep[1] + e0) / (d[0] * d[1]);
-  He(1, 2) = He(2, 1) = (e12 - ep[1] - ep[2] + e0) / (d[1] * d[2]);
-  He(0, 2) = He(2, 0) = (e02 - ep[0] - ep[2] + e0) / (d[0] * d[2]);
+  if (central_mixed) {
+    // Mixed partials to O(d^2) with the three (-, -) points (3 more evaluations): the one-sided
+    // formula below errs by O(d) times the third derivatives, which on large obtuse spherical
+    // triangles (chords up to 1.2, where the map from chords to the triangle is ill-conditioned)
+    // was as large as the Hessian itself (knight: a face eigenvalue of -83 where the
+    // 28-evaluation difference gives -4.6, and the error shrinking linearly with the step).
+    // Clamping hides that; the unprojected Hessian (exact_hessian_below) needs it right.
+    const double m01 = at(-1, -1, 0), m12 = at(0, -1, -1), m02 = at(-1, 0, -1);
+    for (double x : {m01, m12, m02})
+      if (!std::isfinite(x)) return false;
+    auto mixed = [&](double pp, double mm, int a, int b) {
+      return (pp - ep[a] - ep[b] + 2.0 * e0 - em[a] - em[b] + mm) / (2.0 * d[a] * d[b]);
+    };
+    He(0, 1) = He(1, 0) = mixed(e01, m01, 0, 1);
+    He(1, 2) = He(2, 1) = mixed(e12, m12, 1, 2);
+    He(0, 2) = He(2, 0) = mixed(e02, m02, 0, 2);
+  } else {
+    He(0, 1) = He(1, 0) = (e01 - ep[0] - ep[1] + e0) / (d[0] * d[1]);
+    He(1, 2) = He(2, 1) = (e12 - ep[1] - ep[2] + e0) / (d[1] * d[2]);
+    He(0, 2) = He(2, 0) = (e02 - ep[0] - ep[2] + e0) / (d[0] * d[2]);
+  }
   Mat6& Hm = *H;
   Hm = J.transpose() * He * J;
   for (int m = 0; m < 3; ++m) {
@@ -276,6 +294,7 @@ bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3],
       }
     }
   }
+  if (exact) *exact = Hm;
   if (!project) return true;
   // Projection to positive semi-definite in chord space: the energy depends on x through the
   // three chords only, so the directions that matter are the row space of J; the other three
@@ -429,6 +448,10 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
   std::vector<Vec3> U(nv), W(nv), cand(nv), cand2(nv);
   std::vector<Vec6> grad(std::min<Index>(nf, kChunk));
   std::vector<Mat6> hess(std::min<Index>(nf, kChunk));
+  // exact_hessian_below: the unprojected face Hessians, assembled into their own values.
+  std::vector<Mat6> hess_exact;
+  std::vector<double> exact_values;
+  bool exact_phase = false;
   Eigen::VectorXd G(n_unknowns), D(n_unknowns);
   Pattern pattern = build_pattern(faces, nf, var, n_unknowns);
   SpMat& H = pattern.matrix;
@@ -441,6 +464,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
   cholesky.cholmod().zrelax[0] = 0.9;
   cholesky.cholmod().zrelax[1] = 0.3;
   cholesky.cholmod().zrelax[2] = 0.15;
+  cholesky.cholmod().print = 1;  // "not positive definite" is an answer here, not a warning
   double ecur = total(pr.sphere);
   st.energy_before = st.energy_after = ecur;
   if (!std::isfinite(ecur)) return st;
@@ -485,11 +509,17 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     double* values = H.valuePtr();
     const int* outer = H.outerIndexPtr();
     if (fresh) std::fill(values, values + H.nonZeros(), 0.0);
+    const bool exact = fresh && exact_phase;
+    if (exact) {
+      hess_exact.resize(hess.size());
+      exact_values.assign(static_cast<std::size_t>(H.nonZeros()), 0.0);
+    }
     for (Index c0 = 0; c0 < nf; c0 += kChunk) {
       const Index c1 = std::min<Index>(nf, c0 + kChunk);
       parallel_range(c0, c1, nf >= 2048 ? threads : 1, [&](Index f) {
         Vec6& gf = grad[f - c0];
         Mat6& hf = hess[f - c0];
+        Mat6* hx = exact ? &hess_exact[f - c0] : nullptr;
         const Face& t = faces[f];
         const Vec3 s[3] = {pr.sphere[t[0]], pr.sphere[t[1]], pr.sphere[t[2]]};
         const Vec3 u[3] = {U[t[0]], U[t[1]], U[t[2]]};
@@ -502,7 +532,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
         const bool chord_projection = options.chord_space_projection;
         if (!pr.face_metric && options.reduced_hessian)
           ok = face_derivatives_reduced(p, s, u, w, pr.face_weight[f], stretch, g, hp,
-                                        chord_projection);
+                                        chord_projection, hx, exact);
         if (ok) {
           gf = g;
           if (fresh && chord_projection) hf = Hf;  // already projected
@@ -513,10 +543,12 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
         if (!ok) {
           gf.setZero();
           if (fresh) hf.setZero();
+          if (hx) hx->setZero();
           return;
         }
         gf = g;
         if (!fresh) return;
+        if (hx) *hx = Hf;
         // Projected Newton: clamp the face Hessian's eigenvalues positive.
         Eigen::SelfAdjointEigenSolver<Mat6> es(Hf);
         Vec6 lam = es.eigenvalues();
@@ -535,19 +567,22 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
           G[2 * va + 1] += gf[2 * a + 1];
         }
         if (!fresh) continue;
-        const Mat6& hf = hess[f - c0];
         const int* slot = &pattern.slot[static_cast<std::size_t>(f) * 9];
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) {
-            const int at = slot[3 * a + b];
-            if (at < 0) continue;
-            const int vb = var[t[b]];
-            const int stride = outer[2 * vb + 1] - outer[2 * vb];
-            values[at] += hf(2 * a, 2 * b);
-            values[at + 1] += hf(2 * a + 1, 2 * b);
-            values[at + stride] += hf(2 * a, 2 * b + 1);
-            values[at + stride + 1] += hf(2 * a + 1, 2 * b + 1);
-          }
+        auto scatter = [&](const Mat6& hf, double* into) {
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) {
+              const int at = slot[3 * a + b];
+              if (at < 0) continue;
+              const int vb = var[t[b]];
+              const int stride = outer[2 * vb + 1] - outer[2 * vb];
+              into[at] += hf(2 * a, 2 * b);
+              into[at + 1] += hf(2 * a + 1, 2 * b);
+              into[at + stride] += hf(2 * a, 2 * b + 1);
+              into[at + stride + 1] += hf(2 * a + 1, 2 * b + 1);
+            }
+        };
+        scatter(hess[f - c0], values);
+        if (exact) scatter(hess_exact[f - c0], exact_values.data());
       }
     }
     if (fresh) {
@@ -561,7 +596,28 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     st.seconds_hessian += hessian_watch.seconds();
 
     Stopwatch solve_watch;
-    if (fresh) {
+    bool exact_step = false;
+    if (exact) {
+      // The energy's own Hessian (the sum of the unprojected face Hessians) plus ‖g‖·I
+      // (Levenberg-Marquardt with μ ∝ ‖g‖ keeps Newton's quadratic rate near a minimum, and
+      // covers the three global rotations, whose curvature is O(‖g‖)). Where it is not
+      // positive definite, the projected one.
+      const double mu = options.exact_shift * G.norm();
+      std::swap_ranges(values, values + H.nonZeros(), exact_values.data());
+      for (int i = 0; i < n_unknowns; ++i) {
+        double& d = values[pattern.diagonal_slot[i]];
+        d += mu + 1e-12 * std::abs(d);
+      }
+      cholesky.factorize(H);
+      ++st.factorizations;
+      ++st.exact_attempts;
+      exact_step = cholesky.info() == Eigen::Success;
+      if (!exact_step) {
+        ++st.exact_failures;
+        std::copy(exact_values.begin(), exact_values.end(), values);
+      }
+    }
+    if (fresh && !exact_step) {
       cholesky.factorize(H);
       ++st.factorizations;
       if (cholesky.info() != Eigen::Success) break;
@@ -622,7 +678,8 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
       if (!(enew <= ecur + 1e-4 * t * slope)) continue;  // Armijo
       // A full step that was accepted: the clamped Hessians overestimate the curvature, so a
       // longer step often does better still (measured: fewer steps per level).
-      for (double tx = 2.0 * t; t == 1.0 && options.extrapolate && tx <= 8.0; tx *= 2.0) {
+      for (double tx = 2.0 * t; t == 1.0 && options.extrapolate && !exact_step && tx <= 8.0;
+           tx *= 2.0) {
         const double ex = try_step(tx, cand2);
         if (!(ex < enew)) break;
         enew = ex;
@@ -648,6 +705,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     }
     ++it;
     if (options.smooth_line_search && rel < options.freeze_plans_below) plans_frozen = true;
+    if (rel < options.exact_hessian_below) exact_phase = true;
     stale_run = fresh ? 0 : stale_run + 1;
     if (fresh) fresh_rel = rel;
     const bool small = rel < options.relative_tolerance &&

@@ -51,6 +51,14 @@ struct GlobalNewtonOptions {
   /// order of the vertex graph (METIS) instead of CHOLMOD's AMD: less fill on surface meshes
   /// (igea's final level 2.6× fewer flops); below it the ordering costs more than it saves.
   int nested_dissection_vertices = 8192;
+  /// Once a step lowers the energy by less than this fraction, every fresh step first tries
+  /// the energy's own (unprojected) assembled Hessian plus exact_shift·‖g‖·I, and falls back
+  /// to the projected one when that is not positive definite (0 = projected only). The
+  /// projected Hessian drops each face's indefinite part, which cancels only in the sum, so
+  /// with it alone Newton converges linearly (docs/robustness.md, session 5).
+  double exact_hessian_below = 0.0;
+  /// Levenberg-Marquardt shift of the exact Hessian, in units of the gradient's norm.
+  double exact_shift = 1.0;
   /// After an accepted full step, try 2, 4, 8 times as long while the energy keeps falling.
   bool extrapolate = true;
   /// When the full step flips a triangle: bisection steps on feasibility alone for the longest
@@ -72,6 +80,8 @@ struct GlobalNewtonOptions {
 struct GlobalNewtonStats {
   int iterations = 0;
   int factorizations = 0;
+  int exact_attempts = 0;  ///< factorizations of the unprojected Hessian (exact_hessian_below)
+  int exact_failures = 0;  ///< ... that were not positive definite
   double energy_before = 0.0;
   double energy_after = 0.0;
   double seconds_hessian = 0.0;
