@@ -58,28 +58,60 @@ BENCHMARK(BM_Compare1MBunny)
     ->UseRealTime()
     ->MeasureProcessCPUTime();
 
-// One side only, without sharing candidates between a face's samples (per-sample queries).
-void BM_SurfaceDistance1MBunnyToRemesh(benchmark::State& state) {
+// One side only (1 thread), 5·10^5 samples (`globe remesh`'s default) and 10^6.
+void BM_SurfaceDistanceBunnyToRemesh(benchmark::State& state) {
   const Pair* p = bunny_pair();
   if (!p) {
     state.SkipWithError("shared models not found");
     return;
   }
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
-  globe::CompareOptions o{.samples = 1'000'000};
-  o.shared_candidates = state.range(0) != 0;
+  const globe::CompareOptions o{.samples = state.range(0)};
   for (auto _ : state) {
     const globe::SurfaceDistance d = globe::surface_distance(p->a, p->b, o);
     benchmark::DoNotOptimize(d.rms);
   }
 }
-BENCHMARK(BM_SurfaceDistance1MBunnyToRemesh)
-    ->ArgName("shared")
-    ->Arg(0)
-    ->Arg(1)
+BENCHMARK(BM_SurfaceDistanceBunnyToRemesh)
+    ->ArgName("samples")
+    ->Arg(500'000)
+    ->Arg(1'000'000)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MeasureProcessCPUTime();
+
+// Closest points of 10^6 samples of the bunny on the remesh, with the grid (arg 1) or the
+// hierarchy alone (arg 0); the tree is built once outside the loop.
+void BM_ClosestPointsBunnyToRemesh(benchmark::State& state) {
+  const Pair* p = bunny_pair();
+  if (!p) {
+    state.SkipWithError("shared models not found");
+    return;
+  }
+  const globe::TriangleBvh tree(p->b.positions, p->b.faces,
+                                {.grid_cell_edges = state.range(0) ? 1.5 : 0.0});
+  std::vector<globe::Vec3> queries;
+  for (const globe::Face& f : p->a.faces)
+    for (double r : {0.1, 0.3, 0.5, 0.7, 0.2, 0.6, 0.4, 0.15, 0.35, 0.55, 0.25, 0.45, 0.05, 0.65})
+      queries.push_back(p->a.positions[f[0]] + r * (p->a.positions[f[1]] - p->a.positions[f[0]]) +
+                        (0.8 - r) * (p->a.positions[f[2]] - p->a.positions[f[0]]));
+  for (auto _ : state) {
+    double sum = 0.0;
+    globe::Index hint = -1;
+    for (const globe::Vec3& q : queries) {
+      const globe::ClosestPoint c = tree.closest_point(q, hint);
+      hint = c.slot;
+      sum += c.squared_distance;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["queries"] = static_cast<double>(queries.size());
+}
+BENCHMARK(BM_ClosestPointsBunnyToRemesh)
+    ->ArgName("grid")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_TriangleBvhBuild(benchmark::State& state) {
   const Pair* p = bunny_pair();

@@ -84,83 +84,30 @@ class DistancePass {
   std::size_t n_blocks() const { return block_begin_.size() - 1; }
 
   void run_block(std::size_t b) {
-    // Faces with at least this many samples gather candidate triangles once for all of them,
-    // unless more than kSharedPerSample · count + kSharedBase triangles come near the face.
-    constexpr std::int64_t kMinSharedSamples = 3;
-    constexpr std::size_t kSharedPerSample = 16, kSharedBase = 64;
     const Mesh& x = x_;
-    const TriangleBvh* tree = &tree_;
-    const CompareOptions& options = options_;
     double sq = 0.0, sum = 0.0, mx = 0.0;
     Index hint = -1;
-    std::vector<std::pair<double, Index>> near;  // (box distance to the face centre, slot)
     for (Index f = block_begin_[b]; f < block_begin_[b + 1]; ++f) {
       const std::int64_t count = first_[f + 1] - first_[f];
       if (count <= 0) continue;
       const Face& t = x.faces[f];
       const Vec3& a = x.positions[t[0]];
       const Vec3 e1 = x.positions[t[1]] - a, e2 = x.positions[t[2]] - a;
-      SplitMix rng{options.seed * 0xD1B54A32D192ED03ull ^
+      SplitMix rng{options_.seed * 0xD1B54A32D192ED03ull ^
                    (static_cast<std::uint64_t>(f) + 1) * 0x9E3779B97F4A7C15ull};
-      auto next_sample = [&] {
+      for (std::int64_t k = 0; k < count; ++k) {
         double r1 = rng.uniform(), r2 = rng.uniform();
         if (r1 + r2 > 1.0) {  // fold the unit square onto the triangle: area-uniform
           r1 = 1.0 - r1;
           r2 = 1.0 - r2;
         }
-        return Vec3(a + r1 * e1 + r2 * e2);
-      };
-      auto add = [&](double d2) {
-        const double d = std::sqrt(d2);
-        sq += d2;
+        // The previous sample's closest triangle is a good hint: it bounds the search radius.
+        const ClosestPoint cp = tree_.closest_point(a + r1 * e1 + r2 * e2, hint);
+        hint = cp.slot;
+        const double d = std::sqrt(cp.squared_distance);
+        sq += cp.squared_distance;
         sum += d;
         mx = std::max(mx, d);
-      };
-      // Candidates shared by the face's samples. Let T_c be the triangle closest to the centre c.
-      // The distance to T_c (a convex set) is a convex function, so over the face it is at most
-      // U = max over the three corners; hence d(s, Y) ≤ U for every sample s, and the triangle T
-      // closest to s has b(c, T) ≤ d(c, T) ≤ d(s, T) + |s − c| ≤ U + R (R: the face's radius
-      // around c; b: distance to T's bounding box, also 1-Lipschitz). Scanning those in order of
-      // b(c, T) stops at the first T with b(c, T) − |s − c| ≥ the best
-      // distance so far. Faces that are large against Y's triangles (too many candidates) query
-      // the hierarchy per sample instead.
-      near.clear();
-      bool shared = false;
-      Vec3 c = Vec3::Zero();
-      if (options.shared_candidates && count >= kMinSharedSamples) {
-        c = a + (e1 + e2) / 3.0;
-        const double radius = std::max({(a - c).norm(), (a + e1 - c).norm(), (a + e2 - c).norm()});
-        const ClosestPoint cc = tree->closest_point(c, hint);
-        hint = cc.slot;
-        const double u2 = std::max({tree->squared_distance_to(cc.slot, a),
-                                    tree->squared_distance_to(cc.slot, a + e1),
-                                    tree->squared_distance_to(cc.slot, a + e2)});
-        const double reach = (std::sqrt(u2) + radius) * (1.0 + 1e-9);
-        shared = tree->candidates_within(c, reach, kSharedPerSample * count + kSharedBase, near);
-        shared = shared && !near.empty();
-        if (shared) std::sort(near.begin(), near.end());
-      }
-      for (std::int64_t k = 0; k < count; ++k) {
-        const Vec3 s = next_sample();
-        if (!shared) {
-          // The previous sample's closest triangle is a good hint: it bounds the search radius.
-          const ClosestPoint cp = tree->closest_point(s, hint);
-          hint = cp.slot;
-          add(cp.squared_distance);
-          continue;
-        }
-        const double rs = (s - c).norm();
-        double best2 = std::numeric_limits<double>::infinity(), best = best2;
-        for (const auto& [dc, slot] : near) {
-          // Lower bound d(s, T) ≥ b(s, T) ≥ b(c, T) − |s − c|, shrunk by a rounding margin.
-          if ((dc - rs) * (1.0 - 1e-12) > best) break;
-          const double d2 = tree->squared_distance_to(slot, s, best2);
-          if (d2 < best2) {
-            best2 = d2;
-            best = std::sqrt(d2);
-          }
-        }
-        add(best2);
       }
     }
     block_sq_[b] = sq;

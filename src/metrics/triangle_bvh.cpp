@@ -1,5 +1,7 @@
 #include "globe/metrics/triangle_bvh.h"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,6 +13,14 @@ namespace globe {
 namespace {
 
 constexpr std::int32_t kLeafSize = 4;
+// Ranges at least this large build their two halves in parallel.
+constexpr std::int32_t kParallelBuild = 8192;
+
+// Nodes of the subtree over m ≥ 1 triangles (median splits: halves ⌊m/2⌋ and ⌈m/2⌉), so that each
+// subtree's place in the depth-first array is known before it is built.
+std::int32_t subtree_nodes(std::int32_t m) {
+  return m <= kLeafSize ? 1 : 1 + subtree_nodes(m / 2) + subtree_nodes(m - m / 2);
+}
 
 struct Hit {
   double d2;
@@ -89,7 +99,13 @@ inline double box_squared_distance(const double* b, double px, double py, double
 
 }  // namespace
 
-TriangleBvh::TriangleBvh(std::span<const Vec3> positions, std::span<const Face> faces) {
+TriangleBvh::TriangleBvh(std::span<const Vec3> positions, std::span<const Face> faces,
+                         const TriangleBvhOptions& options) {
+  if (!(options.grid_cell_edges >= 0.0) || !std::isfinite(options.grid_cell_edges) ||
+      !(options.grid_max_cells_per_triangle >= 1.0))
+    throw_invalid_input(
+        "closest-point hierarchy: grid_cell_edges must be ≥ 0 and "
+        "grid_max_cells_per_triangle ≥ 1");
   const auto nv = static_cast<std::int64_t>(positions.size());
   std::vector<std::int32_t> order;
   std::vector<Vec3> centroid(faces.size());
@@ -113,23 +129,23 @@ TriangleBvh::TriangleBvh(std::span<const Vec3> positions, std::span<const Face> 
   if (order.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
     throw_invalid_input("closest-point hierarchy: too many faces (" + std::to_string(order.size()) +
                         ")");
-  nodes_.reserve(2 * order.size() / kLeafSize + 2);
+  const auto nt = static_cast<std::int32_t>(order.size());
+  nodes_.resize(static_cast<std::size_t>(subtree_nodes(nt)));
   tri_.resize(order.size() * 9);
   box_.resize(order.size() * 6);
   face_.resize(order.size());
-  build(order, centroid, positions, faces, 0, static_cast<std::int32_t>(order.size()));
+  build(order, centroid, positions, faces, 0, 0, nt);
+  if (options.grid_cell_edges > 0.0) build_grid(options);
 }
 
 void TriangleBvh::build(std::vector<std::int32_t>& order, const std::vector<Vec3>& centroid,
                         std::span<const Vec3> positions, std::span<const Face> faces,
-                        std::int32_t begin, std::int32_t end) {
-  const auto self = static_cast<std::int32_t>(nodes_.size());
-  nodes_.push_back({});
+                        std::int32_t self, std::int32_t begin, std::int32_t end) {
+  Node& node = nodes_[self];
   if (end - begin <= kLeafSize) {
     // The leaf's slots are final (later splits only permute other ranges): store the triangles
     // and their boxes now, and bound the leaf by those boxes (so pruning and the per-triangle box
     // tests see the same rounded geometry).
-    Node& node = nodes_[self];
     for (int k = 0; k < 3; ++k) {
       node.lo[k] = std::numeric_limits<double>::infinity();
       node.hi[k] = -std::numeric_limits<double>::infinity();
@@ -170,69 +186,129 @@ void TriangleBvh::build(std::vector<std::int32_t>& order, const std::vector<Vec3
                      const double cx = centroid[x][axis], cy = centroid[y][axis];
                      return cx < cy || (cx == cy && x < y);
                    });
-  build(order, centroid, positions, faces, begin, mid);
-  const auto second = static_cast<std::int32_t>(nodes_.size());
-  build(order, centroid, positions, faces, mid, end);
-  Node& node = nodes_[self];
-  const Node &l = nodes_[self + 1], &r = nodes_[second];
+  // The halves touch disjoint ranges of `order`, the slots and the nodes: build them at once.
+  const std::int32_t left = self + 1, right = left + subtree_nodes(mid - begin);
+  if (end - begin >= kParallelBuild)
+    tbb::parallel_invoke([&] { build(order, centroid, positions, faces, left, begin, mid); },
+                         [&] { build(order, centroid, positions, faces, right, mid, end); });
+  else {
+    build(order, centroid, positions, faces, left, begin, mid);
+    build(order, centroid, positions, faces, right, mid, end);
+  }
+  const Node &l = nodes_[left], &r = nodes_[right];
   for (int k = 0; k < 3; ++k) {
     node.lo[k] = std::min(l.lo[k], r.lo[k]);
     node.hi[k] = std::max(l.hi[k], r.hi[k]);
   }
-  node.first = second;
+  node.first = right;
   node.count = 0;
 }
 
-bool TriangleBvh::candidates_within(const Vec3& c, double radius, std::size_t limit,
-                                    std::vector<std::pair<double, Index>>& out) const {
-  const double px = c.x(), py = c.y(), pz = c.z(), r2 = radius * radius;
-  std::size_t found = 0;
-  std::int32_t stack[64];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& n = nodes_[stack[--top]];
-    const double dx = std::max(std::max(n.lo[0] - px, px - n.hi[0]), 0.0);
-    const double dy = std::max(std::max(n.lo[1] - py, py - n.hi[1]), 0.0);
-    const double dz = std::max(std::max(n.lo[2] - pz, pz - n.hi[2]), 0.0);
-    if (dx * dx + dy * dy + dz * dz > r2) continue;
-    if (n.count == 0) {
-      stack[top++] = n.first;
-      stack[top++] = static_cast<std::int32_t>(&n - nodes_.data()) + 1;
-      continue;
-    }
-    for (std::int32_t s = n.first; s < n.first + n.count; ++s) {
-      // Box distances only: the caller's scan does the exact tests it needs, far fewer.
-      const double d2 = box_squared_distance(&box_[6 * static_cast<std::size_t>(s)], px, py, pz);
-      if (d2 > r2) continue;
-      if (++found > limit) return false;
-      out.emplace_back(std::sqrt(d2), s);
-    }
+void TriangleBvh::build_grid(const TriangleBvhOptions& options) {
+  // Cell width from the mean triangle area (the edge of an equilateral triangle of that area),
+  // grown until the cell count is within the cap.
+  const std::size_t nt = face_.size();
+  double area = 0.0;
+  for (std::size_t s = 0; s < nt; ++s) {
+    const double* t = &tri_[9 * s];
+    area += 0.5 * Vec3(t[3], t[4], t[5]).cross(Vec3(t[6], t[7], t[8])).norm();
   }
-  return true;
-}
-
-double TriangleBvh::squared_distance_to(Index slot, const Vec3& q, double bound) const {
-  const double px = q.x(), py = q.y(), pz = q.z();
-  const double box2 = box_squared_distance(&box_[6 * static_cast<std::size_t>(slot)], px, py, pz);
-  if (box2 >= bound) return box2;
-  return closest_on_triangle(px, py, pz, &tri_[9 * static_cast<std::size_t>(slot)]).d2;
+  const Node& root = nodes_[0];
+  double h =
+      options.grid_cell_edges * std::sqrt(4.0 * area / (std::sqrt(3.0) * static_cast<double>(nt)));
+  if (!(h > 0.0) || !std::isfinite(h)) return;
+  auto cells_along = [&](int k) { return std::floor((root.hi[k] - root.lo[k]) / h) + 1.0; };
+  const double max_cells = options.grid_max_cells_per_triangle * static_cast<double>(nt) + 64.0;
+  while (cells_along(0) * cells_along(1) * cells_along(2) > max_cells) h *= 1.25;
+  for (int k = 0; k < 3; ++k) {
+    grid_lo_[k] = root.lo[k];
+    grid_n_[k] = static_cast<std::int32_t>(cells_along(k));
+  }
+  grid_h_ = h;
+  grid_inv_h_ = 1.0 / h;
+  const std::size_t n_cells = static_cast<std::size_t>(grid_n_[0]) * grid_n_[1] * grid_n_[2];
+  // Each triangle is listed in every cell its bounding box overlaps: count, prefix sums, fill in
+  // slot order (lists ascending).
+  auto for_cells = [&](std::size_t s, auto&& visit) {
+    const double* box = &box_[6 * s];
+    std::int32_t lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      const double top = grid_n_[k] - 1.0;
+      lo[k] = static_cast<std::int32_t>(
+          std::clamp(std::floor((box[k] - grid_lo_[k]) * grid_inv_h_), 0.0, top));
+      hi[k] = static_cast<std::int32_t>(
+          std::clamp(std::floor((box[3 + k] - grid_lo_[k]) * grid_inv_h_), 0.0, top));
+    }
+    for (std::int32_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::int32_t y = lo[1]; y <= hi[1]; ++y)
+        for (std::int32_t x = lo[0]; x <= hi[0]; ++x)
+          visit((static_cast<std::size_t>(z) * grid_n_[1] + y) * grid_n_[0] + x);
+  };
+  cell_start_.assign(n_cells + 1, 0);
+  for (std::size_t s = 0; s < nt; ++s) for_cells(s, [&](std::size_t c) { ++cell_start_[c + 1]; });
+  for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_slots_.resize(static_cast<std::size_t>(cell_start_[n_cells]));
+  std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t s = 0; s < nt; ++s)
+    for_cells(s, [&](std::size_t c) { cell_slots_[fill[c]++] = static_cast<std::int32_t>(s); });
 }
 
 ClosestPoint TriangleBvh::closest_point(const Vec3& q, Index hint) const {
   const double px = q.x(), py = q.y(), pz = q.z();
-  auto box_d2 = [&](const Node& n) {
-    const double dx = std::max(std::max(n.lo[0] - px, px - n.hi[0]), 0.0);
-    const double dy = std::max(std::max(n.lo[1] - py, py - n.hi[1]), 0.0);
-    const double dz = std::max(std::max(n.lo[2] - pz, pz - n.hi[2]), 0.0);
-    return dx * dx + dy * dy + dz * dz;
-  };
   Hit best{std::numeric_limits<double>::infinity(), 0.0, 0.0, 0.0};
   std::int32_t best_slot = -1;
   if (hint >= 0 && hint < n_triangles()) {
     best = closest_on_triangle(px, py, pz, &tri_[9 * static_cast<std::size_t>(hint)]);
     best_slot = static_cast<std::int32_t>(hint);
   }
+  auto answer = [&] {
+    ClosestPoint out;
+    out.squared_distance = best.d2;
+    out.point = Vec3(best.x, best.y, best.z);
+    out.slot = best_slot;
+    out.face = face_[best_slot];
+    return out;
+  };
+  if (!cell_start_.empty()) {
+    // Scan q's cell. If the best distance is below q's distance to the cell's walls (less a
+    // margin of 1e-9 cell for the rounding of the cell coordinates), every triangle closer than
+    // it has a point inside the cell, so its box overlaps the cell and it was scanned: the answer
+    // is exact without the tree. Otherwise the tree continues from this bound.
+    const double t[3] = {(px - grid_lo_[0]) * grid_inv_h_, (py - grid_lo_[1]) * grid_inv_h_,
+                         (pz - grid_lo_[2]) * grid_inv_h_};
+    if (t[0] >= 0.0 && t[1] >= 0.0 && t[2] >= 0.0 && t[0] < grid_n_[0] && t[1] < grid_n_[1] &&
+        t[2] < grid_n_[2]) {
+      std::int32_t ix[3];
+      double wall = 1.0;
+      for (int k = 0; k < 3; ++k) {
+        ix[k] = static_cast<std::int32_t>(t[k]);
+        const double f = t[k] - ix[k];
+        wall = std::min({wall, f, 1.0 - f});
+      }
+      const std::size_t c =
+          (static_cast<std::size_t>(ix[2]) * grid_n_[1] + ix[1]) * grid_n_[0] + ix[0];
+      for (std::int32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
+        const std::int32_t s = cell_slots_[i];
+        if (s == best_slot) continue;
+        const auto slot = static_cast<std::size_t>(s);
+        if (box_squared_distance(&box_[6 * slot], px, py, pz) >= best.d2) continue;
+        const Hit h = closest_on_triangle(px, py, pz, &tri_[9 * slot]);
+        if (h.d2 < best.d2) {
+          best = h;
+          best_slot = s;
+        }
+      }
+      const double margin = (wall - 1e-9) * grid_h_;
+      if (best_slot >= 0 && margin > 0.0 && std::sqrt(best.d2) * (1.0 + 1e-9) < margin)
+        return answer();
+    }
+  }
+  auto box_d2 = [&](const Node& n) {
+    const double dx = std::max(std::max(n.lo[0] - px, px - n.hi[0]), 0.0);
+    const double dy = std::max(std::max(n.lo[1] - py, py - n.hi[1]), 0.0);
+    const double dz = std::max(std::max(n.lo[2] - pz, pz - n.hi[2]), 0.0);
+    return dx * dx + dy * dy + dz * dz;
+  };
   // Median splits keep the depth at ⌈log2(#T / 4)⌉ + 1 ≤ 32, and each level pushes ≤ 1 entry.
   struct Entry {
     std::int32_t node;
@@ -266,12 +342,7 @@ ClosestPoint TriangleBvh::closest_point(const Vec3& q, Index hint) const {
       if (dr < best.d2) stack[top++] = {r, dr};
     }
   }
-  ClosestPoint out;
-  out.squared_distance = best.d2;
-  out.point = Vec3(best.x, best.y, best.z);
-  out.slot = best_slot;
-  out.face = face_[best_slot];
-  return out;
+  return answer();
 }
 
 }  // namespace globe

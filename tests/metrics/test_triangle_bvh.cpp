@@ -77,44 +77,6 @@ TEST(TriangleBvh, PointsOnTheSurfaceHaveZeroDistance) {
   }
 }
 
-TEST(TriangleBvh, CandidatesWithinHoldEveryTriangleWithinTheRadius) {
-  const Mesh m = bumpy_sphere();
-  const TriangleBvh tree(m.positions, m.faces);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-1.2, 1.2);
-  for (int k = 0; k < 200; ++k) {
-    const Vec3 p(u(rng), u(rng), u(rng));
-    const double radius = 0.05 + 0.3 * (k % 4);
-    std::vector<std::pair<double, Index>> near;
-    ASSERT_TRUE(tree.candidates_within(p, radius, m.faces.size(), near));
-    std::vector<Index> slots;
-    for (const auto& [b, slot] : near) {
-      EXPECT_LE(b, radius);
-      // The box distance is a lower bound of the exact distance.
-      EXPECT_LE(b * b, tree.squared_distance_to(slot, p) + 1e-15);
-      slots.push_back(slot);
-    }
-    std::sort(slots.begin(), slots.end());
-    EXPECT_EQ(std::adjacent_find(slots.begin(), slots.end()), slots.end());  // each once
-    std::size_t within = 0;
-    for (const Face& f : m.faces)
-      if (reference_d2(p, m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]) <=
-          radius * radius)
-        ++within;
-    EXPECT_GE(near.size(), within);
-    // Every triangle within the radius is a candidate: exact distances of the candidates
-    // reproduce the brute-force count.
-    std::size_t exact = 0;
-    for (const auto& [b, slot] : near)
-      if (tree.squared_distance_to(slot, p) <= radius * radius) ++exact;
-    EXPECT_EQ(exact, within);
-    if (near.size() > 2) {
-      std::vector<std::pair<double, Index>> partial;
-      EXPECT_FALSE(tree.candidates_within(p, radius, 2, partial));
-    }
-  }
-}
-
 TEST(TriangleBvh, SkipsDegenerateFacesAndRejectsBadInput) {
   Mesh m = shapes::tetrahedron();
   m.positions.push_back(m.positions[0]);
@@ -132,44 +94,69 @@ TEST(TriangleBvh, SkipsDegenerateFacesAndRejectsBadInput) {
   EXPECT_THROW(TriangleBvh(m.positions, flat), Error);
 }
 
-TEST(Compare, SharedCandidatesGiveTheSameDistances) {
-  // X coarse (hundreds of samples per face: the shared path), Y fine and bumpy.
-  const Mesh x = shapes::icosphere(1);
-  const Mesh y = bumpy_sphere();
-  const CompareOptions shared{.samples = 60000, .seed = 3};
-  CompareOptions per_sample = shared;
-  per_sample.shared_candidates = false;
-  for (const auto& [a, b] : {std::pair{&x, &y}, std::pair{&y, &x}}) {
-    const SurfaceDistance s1 = surface_distance(*a, *b, shared);
-    const SurfaceDistance s2 = surface_distance(*a, *b, per_sample);
-    EXPECT_GT(s1.rms, 0.01);
-    EXPECT_NEAR(s1.rms, s2.rms, 1e-12 * s2.rms);
-    EXPECT_NEAR(s1.mean, s2.mean, 1e-12 * s2.mean);
-    EXPECT_NEAR(s1.max, s2.max, 1e-12 * s2.max);
+// Points on the surface of m moved off it by random offsets from 1e-6 to 1 mean edge (the range
+// of `compare`'s distances), plus `shift`.
+std::vector<Vec3> near_surface_points(const Mesh& m, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0), g(-1.0, 1.0);
+  std::uniform_int_distribution<std::size_t> face(0, m.faces.size() - 1);
+  double edge = 0.0;
+  for (const Face& f : m.faces) edge += (m.positions[f[1]] - m.positions[f[0]]).norm();
+  edge /= static_cast<double>(m.faces.size());
+  std::vector<Vec3> out;
+  for (int k = 0; k < count; ++k) {
+    const Face& f = m.faces[face(rng)];
+    double r1 = u(rng), r2 = u(rng);
+    if (r1 + r2 > 1.0) r1 = 1.0 - r1, r2 = 1.0 - r2;
+    const Vec3& a = m.positions[f[0]];
+    const Vec3 p = a + r1 * (m.positions[f[1]] - a) + r2 * (m.positions[f[2]] - a);
+    const double size = edge * std::pow(10.0, -6.0 * u(rng));
+    out.push_back(p + size * Vec3(g(rng), g(rng), g(rng)));
+  }
+  return out;
+}
+
+TEST(TriangleBvh, GridGivesTheTreesExactDistances) {
+  // The grid answers most near-surface queries in their cell; it must give bit for bit the
+  // distances of the tree alone (the same per-triangle minimum), here and 10^3 away from the
+  // origin, where coordinates carry 1e-13 of rounding against the cell walls.
+  for (const Vec3& shift : {Vec3(0, 0, 0), Vec3(1000.0, -2000.0, 500.0)}) {
+    Mesh m = bumpy_sphere();
+    for (Vec3& p : m.positions) p += shift;
+    const TriangleBvh grid(m.positions, m.faces);
+    const TriangleBvh tree(m.positions, m.faces, {.grid_cell_edges = 0.0});
+    EXPECT_GT(grid.n_grid_cells(), 0);
+    EXPECT_EQ(tree.n_grid_cells(), 0);
+    const std::vector<Vec3> points = near_surface_points(m, 4000, 11);
+    Index hint = -1;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const ClosestPoint a = grid.closest_point(points[k], hint);
+      const ClosestPoint b = tree.closest_point(points[k]);
+      ASSERT_EQ(a.squared_distance, b.squared_distance) << "query " << k;
+      if (k % 20 == 0) {
+        const double ref = brute_force_d2(m, points[k]);
+        // The reference rounds differently: 1e-16 of the coordinates' size.
+        const double tol = 1e-12 * (1e-6 + ref) + 1e-13 * shift.norm() * std::sqrt(ref);
+        ASSERT_NEAR(a.squared_distance, ref, tol) << "query " << k;
+      }
+      hint = a.slot;
+    }
   }
 }
 
-TEST(Compare, SharedCandidatesStayExactFarFromTheOrigin) {
-  // The scan's rounding margins are relative: 10^3 away from the origin, where coordinates carry
-  // 1e-13 of rounding, shared candidates must still find the same closest triangles.
-  Mesh x = shapes::icosphere(1), y = bumpy_sphere();
-  const Vec3 offset(1000.0, -2000.0, 500.0);
-  for (Vec3& p : x.positions) p += offset;
-  for (Vec3& p : y.positions) p += offset;
-  const CompareOptions shared{.samples = 40000, .seed = 5};
-  CompareOptions per_sample = shared;
-  per_sample.shared_candidates = false;
-  for (const auto& [a, b] : {std::pair{&x, &y}, std::pair{&y, &x}}) {
-    const SurfaceDistance s1 = surface_distance(*a, *b, shared);
-    const SurfaceDistance s2 = surface_distance(*a, *b, per_sample);
-    EXPECT_GT(s1.rms, 0.01);
-    EXPECT_NEAR(s1.rms, s2.rms, 1e-10 * s2.rms);
-    EXPECT_NEAR(s1.max, s2.max, 1e-10 * s2.max);
-  }
-  // Translation moves a few samples between faces (areas round differently), nothing more.
-  const SurfaceDistance far = surface_distance(x, y, shared);
-  const SurfaceDistance near = surface_distance(shapes::icosphere(1), bumpy_sphere(), shared);
-  EXPECT_NEAR(far.rms, near.rms, 1e-3 * near.rms);
+TEST(TriangleBvh, SparseInputsKeepTheGridSmall) {
+  // Two small triangles far apart: the cell grows until the grid has ≤ 8 cells per triangle
+  // (+ 64), and queries between them (outside every listed cell) still find the exact answer.
+  Mesh m;
+  m.positions = {{0, 0, 0},    {1e-3, 0, 0},     {0, 1e-3, 0},
+                 {50, 40, 30}, {50, 40.001, 30}, {50, 40, 30.001}};
+  m.faces = {{0, 1, 2}, {3, 4, 5}};
+  const TriangleBvh tree(m.positions, m.faces);
+  EXPECT_GT(tree.n_grid_cells(), 0);
+  EXPECT_LE(tree.n_grid_cells(), 8 * 2 + 64);
+  for (const Vec3& p : {Vec3(1, 1, 1), Vec3(25, 20, 15), Vec3(49, 40, 30), Vec3(1e-4, 1e-4, 1e-9)})
+    EXPECT_NEAR(tree.closest_point(p).squared_distance, brute_force_d2(m, p), 1e-12);
+  EXPECT_THROW(TriangleBvh(m.positions, m.faces, {.grid_cell_edges = -1.0}), Error);
 }
 
 }  // namespace

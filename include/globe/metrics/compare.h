@@ -21,10 +21,6 @@ struct CompareOptions {
   std::int64_t samples = 1'000'000;
   /// Seed of the per-face random streams (same seed → same samples and same numbers).
   std::uint64_t seed = 1;
-  /// Faces of X with ≥ 3 samples gather the triangles of Y near them once and scan only those
-  /// for each sample (same distances, ~12 % faster on the bunny); false queries the hierarchy
-  /// for every sample (kept to test that both give the same numbers).
-  bool shared_candidates = true;
 };
 
 /// One-sided distance statistics from the samples of X to the surface Y.

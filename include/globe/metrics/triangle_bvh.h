@@ -1,15 +1,15 @@
 // Exact closest-point queries on a triangle soup, for the geometric accuracy of Table 3 (Praun &
-// Hoppe 2003, §5: "exact distance to surface Y"). A bounding-volume hierarchy over flat arrays:
-// median splits on the longest centroid axis, leaves of ≤ 4 triangles, nodes in depth-first order,
-// triangles stored as (a, b − a, c − a) in leaf order. A query walks the nearer child first and
-// prunes boxes farther than the best distance so far; a hint (the answer of a nearby query) gives
-// a tight bound at the start. The result is the exact minimum over all triangles, whatever the
-// hint.
+// Hoppe 2003, §5: "exact distance to surface Y"). Two structures over flat arrays:
+// - a uniform grid of cells ~1.5 mean triangle edges wide listing the triangles whose boxes
+//   overlap each cell: a query near the surface scans its cell and is done when the best distance
+//   is smaller than its distance to the cell's walls (every closer triangle overlaps the cell);
+// - a bounding-volume hierarchy (median splits on the longest centroid axis, leaves of ≤ 4
+//   triangles, depth-first nodes) for the other queries, started from the grid's or the hint's
+//   bound. Either way the answer is the exact minimum over all triangles.
 #pragma once
 
-#include <limits>
+#include <cstdint>
 #include <span>
-#include <utility>
 #include <vector>
 
 #include "globe/core/types.h"
@@ -24,35 +24,40 @@ struct ClosestPoint {
   Index slot = -1;                ///< internal triangle slot: pass it back as the next query's hint
 };
 
+struct TriangleBvhOptions {
+  /// Cell width of the near-surface grid in mean triangle edges (the edge of an equilateral
+  /// triangle of the mean area), > 0; 0 disables the grid (hierarchy only, same answers). 1.5
+  /// lists ~10–15 triangles per cell and answers ~95 % of the queries of `compare` in their cell.
+  double grid_cell_edges = 1.5;
+  /// The cell grows (× 1.25 steps) until the grid has at most this many cells per triangle, so
+  /// its memory stays proportional to the mesh for thin or sparse inputs (≥ 1).
+  double grid_max_cells_per_triangle = 8.0;
+};
+
 /// Closest point on the union of triangles. Immutable after construction, so queries may run
 /// concurrently from any number of threads.
 class TriangleBvh {
  public:
-  /// Builds the hierarchy over `faces` (#F corner triples indexing `positions`, #V points).
-  /// Faces of zero area are skipped (their points lie on the neighbouring faces' edges).
-  /// Throws globe::Error(InvalidInput) if an index is outside [0, #V) or no face has positive area.
-  TriangleBvh(std::span<const Vec3> positions, std::span<const Face> faces);
+  /// Builds the hierarchy and the grid over `faces` (#F corner triples indexing `positions`, #V
+  /// points); the top levels of the hierarchy are built in parallel (same tree for any thread
+  /// count). Faces of zero area are skipped (their points lie on the neighbouring faces' edges).
+  /// Throws globe::Error(InvalidInput) if an index is outside [0, #V), no face has positive area
+  /// or an option is out of range.
+  TriangleBvh(std::span<const Vec3> positions, std::span<const Face> faces,
+              const TriangleBvhOptions& options = {});
 
   /// Closest point to q. `hint` is the `slot` of an earlier answer (or −1): it only speeds up
-  /// the search. Deterministic: the same q and hint give bit-identical answers.
+  /// the search. Deterministic: the same q and hint give bit-identical answers, and the squared
+  /// distance does not depend on the hint or on the grid (the minimum of the same per-triangle
+  /// computation; only `face` may differ between exactly equidistant triangles).
   ClosestPoint closest_point(const Vec3& q, Index hint = -1) const;
-
-  /// Appends to `out` the (box distance to c, slot) of every triangle whose bounding box is within
-  /// `radius` of c, in no particular order: a superset of the triangles within `radius`, each with
-  /// a lower bound of its distance to c (and of any point's distance minus its offset from c).
-  /// Stops and returns false as soon as more than `limit` triangles qualify (`out` then holds a
-  /// partial list); returns true otherwise.
-  bool candidates_within(const Vec3& c, double radius, std::size_t limit,
-                         std::vector<std::pair<double, Index>>& out) const;
-
-  /// Squared distance from q to the triangle in `slot` (a slot of ClosestPoint or
-  /// triangles_within; 0 ≤ slot < n_triangles(), unchecked). Exact when below `bound`; otherwise
-  /// some value ≥ `bound` (a box test may then skip the exact computation).
-  double squared_distance_to(Index slot, const Vec3& q,
-                             double bound = std::numeric_limits<double>::infinity()) const;
 
   /// Triangles in the hierarchy (faces of positive area).
   Index n_triangles() const { return static_cast<Index>(face_.size()); }
+  /// Cells of the grid (0 without it).
+  std::int64_t n_grid_cells() const {
+    return cell_start_.empty() ? 0 : static_cast<std::int64_t>(cell_start_.size()) - 1;
+  }
 
  private:
   struct Node {
@@ -62,13 +67,19 @@ class TriangleBvh {
     std::int32_t count;  // leaf: number of triangles (≥ 1); inner node: 0 (first child = this + 1)
   };
   void build(std::vector<std::int32_t>& order, const std::vector<Vec3>& centroid,
-             std::span<const Vec3> positions, std::span<const Face> faces, std::int32_t begin,
-             std::int32_t end);
+             std::span<const Vec3> positions, std::span<const Face> faces, std::int32_t self,
+             std::int32_t begin, std::int32_t end);
+  void build_grid(const TriangleBvhOptions& options);
 
   std::vector<Node> nodes_;
   std::vector<double> tri_;  // 9 doubles per slot: a, b − a, c − a
   std::vector<double> box_;  // 6 doubles per slot: the triangle's bounding box (lo, hi)
   std::vector<Index> face_;  // original face index per slot
+  // Uniform grid over the root box: the slots whose boxes overlap each cell (CSR, ascending).
+  double grid_lo_[3] = {0.0, 0.0, 0.0};
+  double grid_h_ = 0.0, grid_inv_h_ = 0.0;
+  std::int32_t grid_n_[3] = {0, 0, 0};
+  std::vector<std::int32_t> cell_start_, cell_slots_;
 };
 
 }  // namespace globe
