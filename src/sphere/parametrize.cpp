@@ -7,10 +7,12 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
@@ -62,6 +64,45 @@ constexpr double kHealDensityFactor = 3.0;
 constexpr std::size_t kBatchDivisor = 64;
 constexpr std::size_t kMaxBatch = 1024;
 
+Schedule effective_schedule(const SphereParamOptions& options) {
+  Schedule sch = schedule_for(options.effort);
+  if (options.reproducible) {
+    sch.level_newton = sch.final_newton = 300;
+    sch.level_tolerance = sch.final_tolerance = 1e-9;
+  }
+  if (options.global_growth > 1.0) sch.growth = options.global_growth;
+  if (options.final_threshold > 0.0) sch.final_threshold = options.final_threshold;
+  if (options.local_rounds >= 0) sch.local_rounds = options.local_rounds;
+  if (options.level_newton_iterations >= 0) sch.level_newton = options.level_newton_iterations;
+  if (options.final_newton_iterations >= 0) sch.final_newton = options.final_newton_iterations;
+  if (options.final_tolerance > 0.0) sch.final_tolerance = options.final_tolerance;
+  if (options.level_tolerance > 0.0) sch.level_tolerance = options.level_tolerance;
+  return sch;
+}
+
+// The final level has the input's topology, so its Newton system (nested-dissection order,
+// pattern, symbolic factorization: igea 1.3 s, all serial) can be set up from the input mesh
+// before the map exists — while the progressive mesh, which is serial, is built on the other
+// core. Only when the final level takes Newton steps on a system large enough for the
+// nested-dissection order (smaller ones are cheap to set up, and keep their AMD order).
+bool final_system_ahead(const Mesh& mesh, const SphereParamOptions& options) {
+  if (options.effort < 0 || options.effort > 5) return false;
+  const Index nv = mesh.n_vertices();
+  if (effective_schedule(options).final_newton <= 0 || nv > options.newton_max_vertices ||
+      nv < detail::GlobalNewtonOptions{}.nested_dissection_vertices)
+    return false;
+  for (const Face& f : mesh.faces) {
+    for (Index c : f)
+      if (c < 0 || c >= nv) return false;
+    if (f[0] == f[1] || f[1] == f[2] || f[2] == f[0]) return false;
+  }
+  return true;
+}
+
+SphereParamResult parametrize_with(
+    const Mesh& mesh, const ProgressiveMesh& pm, const SphereParamOptions& options,
+    const Progress& progress, const std::function<detail::PreparedNewtonSystemPtr()>& final_system);
+
 Vec3 tangent_toward(const Vec3& s, const Vec3& q) {
   const Vec3 t = q - q.dot(s) * s;
   const double n = t.norm();
@@ -97,12 +138,43 @@ Mat3 canonical_rotation(const Mesh& mesh, const std::vector<Vec3>& sphere_points
 SphereParamResult parametrize_sphere(const Mesh& mesh, const SphereParamOptions& options,
                                      const Progress& progress) {
   Stopwatch watch;
+  // With two threads, the final level's system is set up on the second core while the
+  // progressive mesh is built (serial); the same system as parametrize_sphere(mesh, pm) sets up
+  // itself, so both give the same map.
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  detail::PreparedNewtonSystemPtr ahead;
+  std::thread worker;
+  if (threads > 1 && final_system_ahead(mesh, options)) {
+    worker = std::thread([&] {
+      try {
+        ahead = detail::prepare_newton_system(mesh.faces, mesh.n_vertices(), {});
+      } catch (...) {
+        ahead.reset();  // set up later by global_newton itself
+      }
+    });
+  }
+  struct Joiner {
+    std::thread& t;
+    ~Joiner() {
+      if (t.joinable()) t.join();
+    }
+  } joiner{worker};
   const ProgressiveMeshResult pmr =
       build_progressive_mesh(mesh, options.pm, [&](std::string_view, double fraction) {
         if (!progress) return true;
         return progress("pm", fraction);
       });
-  SphereParamResult r = parametrize_sphere(mesh, pmr.pm, options, progress);
+  SphereParamResult r = parametrize_with(mesh, pmr.pm, options, progress, [&] {
+    if (worker.joinable()) {
+      worker.join();
+      return std::move(ahead);
+    }
+    return final_system_ahead(mesh, options)
+               ? detail::prepare_newton_system(mesh.faces, mesh.n_vertices(), {})
+               : detail::PreparedNewtonSystemPtr{};
+  });
   r.seconds_pm = pmr.seconds > 0.0 ? pmr.seconds : watch.seconds() - r.seconds_param;
   r.seconds_total = watch.seconds();
   return r;
@@ -110,6 +182,19 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const SphereParamOptions&
 
 SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm,
                                      const SphereParamOptions& options, const Progress& progress) {
+  return parametrize_with(mesh, pm, options, progress, [&] {
+    return final_system_ahead(mesh, options)
+               ? detail::prepare_newton_system(mesh.faces, mesh.n_vertices(), {})
+               : detail::PreparedNewtonSystemPtr{};
+  });
+}
+
+namespace {
+
+SphereParamResult parametrize_with(
+    const Mesh& mesh, const ProgressiveMesh& pm, const SphereParamOptions& options,
+    const Progress& progress,
+    const std::function<detail::PreparedNewtonSystemPtr()>& final_system) {
   Stopwatch watch;
   const std::string name = mesh.name.empty() ? std::string("mesh") : mesh.name;
   if (options.effort < 0 || options.effort > 5)
@@ -125,18 +210,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
     throw_invalid_input(name + ": the progressive mesh (" + std::to_string(n_total) +
                         " vertices) does not belong to this mesh (" +
                         std::to_string(mesh.n_vertices()) + " vertices)");
-  Schedule sch = schedule_for(options.effort);
-  if (options.reproducible) {
-    sch.level_newton = sch.final_newton = 300;
-    sch.level_tolerance = sch.final_tolerance = 1e-9;
-  }
-  if (options.global_growth > 1.0) sch.growth = options.global_growth;
-  if (options.final_threshold > 0.0) sch.final_threshold = options.final_threshold;
-  if (options.local_rounds >= 0) sch.local_rounds = options.local_rounds;
-  if (options.level_newton_iterations >= 0) sch.level_newton = options.level_newton_iterations;
-  if (options.final_newton_iterations >= 0) sch.final_newton = options.final_newton_iterations;
-  if (options.final_tolerance > 0.0) sch.final_tolerance = options.final_tolerance;
-  if (options.level_tolerance > 0.0) sch.level_tolerance = options.level_tolerance;
+  const Schedule sch = effective_schedule(options);
   StretchOptions stretch = options.stretch;
   // The optimization integrates more coarsely than the final measurement (which uses
   // options.stretch as given): the difference is a few per mille on large pieces only.
@@ -232,6 +306,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
     r.vertex_visits += st.visits;
     return static_cast<Index>(heal_seeds.size());
   };
+  detail::PreparedNewtonSystemPtr final_prepared;
   auto global = [&](double threshold, int newton_steps, double tolerance) {
     Stopwatch level_watch;
     SphereParamLevel level;
@@ -252,6 +327,10 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
       gp.sphere = sph.data();
       gp.face_weight = weight.data();
       gp.face_metric = metric_data;
+      if (final_prepared && ref.n_vertices() == n_total) {
+        gp.prepared = final_prepared.get();
+        gp.prepared_vertex = pm.vertex_to_input.data();
+      }
       detail::GlobalNewtonOptions go;
       go.max_iterations = newton_steps;
       go.relative_tolerance = tolerance;
@@ -441,7 +520,9 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
     if ((i & 255) == 0) report_progress(progress, "param", double(i) / double(n_splits));
   }
   run_queue();
+  final_prepared = final_system();
   global(sch.final_threshold, sch.final_newton, sch.final_tolerance);
+  final_prepared.reset();
   report_progress(progress, "param", 1.0);
 
   r.sphere_points.assign(n_total, Vec3::Zero());
@@ -463,5 +544,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm
   r.seconds_total = r.seconds_param;
   return r;
 }
+
+}  // namespace
 
 }  // namespace globe

@@ -1,10 +1,13 @@
 #include "sphere/detail/global_newton.h"
 
+#include <sys/mman.h>
 #include <Eigen/CholmodSupport>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <memory>
 
 #include "globe/core/timer.h"
 #include "sphere/detail/parallel.h"
@@ -42,6 +45,28 @@ void parallel_faces(Index n, int threads, const F& body) {
   parallel_range(0, n, n < 2048 ? 1 : threads, body);
 }
 
+// Eigen's supernodal Cholesky with access to CHOLMOD's factor (for huge_page_factor below).
+class SupernodalLLT : public Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> {
+ public:
+  cholmod_factor* factor() { return this->m_cholmodFactor; }
+};
+
+// Allocates the numeric values of an analysed supernodal factor now and asks the kernel for
+// transparent huge pages on them (THP is "madvise" on this VM), before anything touches them.
+// With 4 KiB pages the first factorization of each level faulted its factor in page by page
+// (igea's final level: 2.1 s instead of 0.7 s for the later ones; a whole igea run took 212k
+// minor faults, 82k with this). Numerics unchanged.
+void huge_page_factor(cholmod_factor* L, cholmod_common& cc) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  if (!L || !L->is_super || L->xtype != CHOLMOD_PATTERN || L->xsize * sizeof(double) < 8 * kHuge)
+    return;
+  if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, L, &cc) || !L->x) return;
+  const auto begin = reinterpret_cast<std::uintptr_t>(L->x);
+  const std::uintptr_t end = begin + L->xsize * sizeof(double);
+  const std::uintptr_t lo = (begin + kHuge - 1) & ~(kHuge - 1), hi = end & ~(kHuge - 1);
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+}
+
 class ScopedSerialBlas {
  public:
   ScopedSerialBlas() {
@@ -75,8 +100,8 @@ struct Pattern {
   std::vector<int> diagonal_slot;
 };
 
-Pattern build_pattern(const std::vector<Face>& faces, Index nf, const std::vector<int>& var,
-                      int n_unknowns) {
+Pattern build_pattern_matrix(const std::vector<Face>& faces, Index nf, const std::vector<int>& var,
+                             int n_unknowns) {
   // Built directly in compressed-column form (no triplets: at 70k faces those were 40 MB of
   // first-touch pages and 40 % of the run's page faults). Column pair (2k, 2k+1) of free
   // vertex v holds rows 2u, 2u+1 for u in v's closed neighbourhood, sorted.
@@ -101,11 +126,6 @@ Pattern build_pattern(const std::vector<Face>& faces, Index nf, const std::vecto
     std::sort(lo, hi, [&](int a, int b) { return var[a] < var[b]; });
     count[v] = static_cast<int>(hi - lo);
   }
-  auto position = [&](Index v, Index u) {  // index of u in v's neighbour list (sorted by var)
-    const int* lo = nbr.data() + start[v];
-    return static_cast<int>(
-        std::lower_bound(lo, lo + count[v], u, [&](int a, int b) { return var[a] < var[b]; }) - lo);
-  };
   Pattern p;
   std::int64_t nnz = 0;
   for (Index v = 0; v < nv; ++v)
@@ -119,12 +139,14 @@ Pattern build_pattern(const std::vector<Face>& faces, Index nf, const std::vecto
   for (Index v = 0; v < nv; ++v)
     if (var[v] >= 0) vertex_of[var[v]] = v;
   int at = 0;
+  p.diagonal_slot.resize(n_unknowns);
   for (int k = 0; k < n_unknowns / 2; ++k) {  // columns in unknown order
     const Index v = vertex_of[k];
     for (int j = 0; j < 2; ++j) {
       outer[2 * k + j] = at;
       for (int q = 0; q < count[v]; ++q) {
         const int ku = var[nbr[start[v] + q]];
+        if (ku == k) p.diagonal_slot[2 * k + j] = at + j;
         inner[at] = 2 * ku;
         values[at++] = 0.0;
         inner[at] = 2 * ku + 1;
@@ -133,25 +155,30 @@ Pattern build_pattern(const std::vector<Face>& faces, Index nf, const std::vecto
     }
   }
   outer[n_unknowns] = at;
+  return p;
+}
+
+// For every face, the value slot of each of its 9 (corner a, corner b) 2×2 blocks in the
+// pattern (found in the column of corner b's first unknown; -1 for fixed corners).
+void assign_face_slots(Pattern& p, const std::vector<Face>& faces, Index nf,
+                       const std::vector<int>& var) {
+  const int* outer = p.matrix.outerIndexPtr();
+  const int* inner = p.matrix.innerIndexPtr();
   p.slot.resize(static_cast<std::size_t>(nf) * 9);
   for (Index f = 0; f < nf; ++f) {
     int* slot = &p.slot[static_cast<std::size_t>(f) * 9];
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) {
-        const Index ua = faces[f][a], ub = faces[f][b];
-        const int va = var[ua], vb = var[ub];
-        const int pos = va >= 0 && vb >= 0 ? position(ub, ua) : -1;
-        slot[3 * a + b] = pos < 0 ? -1 : outer[2 * vb] + 2 * pos;
+        const int va = var[faces[f][a]], vb = var[faces[f][b]];
+        if (va < 0 || vb < 0) {
+          slot[3 * a + b] = -1;
+          continue;
+        }
+        const int* lo = inner + outer[2 * vb];
+        const int* hi = inner + outer[2 * vb + 1];
+        slot[3 * a + b] = static_cast<int>(std::lower_bound(lo, hi, 2 * va) - inner);
       }
   }
-  p.diagonal_slot.resize(n_unknowns);
-  for (Index v = 0; v < nv; ++v) {
-    const int k = var[v];
-    if (k < 0) continue;
-    const int pos = position(v, v);
-    for (int i = 0; i < 2; ++i) p.diagonal_slot[2 * k + i] = outer[2 * k + i] + 2 * pos + i;
-  }
-  return p;
 }
 
 // Gradient and Hessian of one face's energy in the tangent coordinates x (q_i = normalize(s_i +
@@ -354,32 +381,102 @@ std::vector<int> nested_dissection(const std::vector<Face>& faces, Index nf,
 
 }  // namespace
 
+// The topology-only part of a Newton system: the unknowns' numbering, the sparse pattern and
+// CHOLMOD's symbolic analysis (with the factor's numeric storage allocated, see
+// huge_page_factor). It depends on the faces and the fixed vertices only.
+struct PreparedNewtonSystem {
+  Index n_vertices = 0;
+  int n_free = 0;
+  std::vector<int> var;  // vertex -> unknown pair (-1 fixed)
+  Pattern pattern;       // matrix and diagonal slots (face slots are the caller's numbering)
+  SupernodalLLT cholesky;
+  bool analysed = false;
+};
+
+namespace {
+
+void set_up_system(PreparedNewtonSystem& sys, const std::vector<Face>& faces, Index nf, Index nv,
+                   const std::uint8_t* fixed, int nested_dissection_vertices) {
+  sys.n_vertices = nv;
+  sys.var.assign(nv, -1);
+  sys.n_free = 0;
+  for (Index v = 0; v < nv; ++v)
+    if (!(fixed && fixed[v])) sys.var[v] = sys.n_free++;
+  if (sys.n_free == 0) return;
+  SupernodalLLT& cholesky = sys.cholesky;
+  if (sys.n_free >= nested_dissection_vertices) {
+    // Unknowns renumbered in nested-dissection order, factorized in that (natural) order.
+    const std::vector<int> order =
+        nested_dissection(faces, nf, sys.var, sys.n_free, cholesky.cholmod());
+    if (!order.empty()) {
+      std::vector<int> rank(static_cast<std::size_t>(sys.n_free));
+      for (int k = 0; k < sys.n_free; ++k) rank[order[k]] = k;
+      for (Index v = 0; v < nv; ++v)
+        if (sys.var[v] >= 0) sys.var[v] = rank[sys.var[v]];
+      cholesky.cholmod().nmethods = 1;
+      cholesky.cholmod().method[0].ordering = CHOLMOD_NATURAL;
+    }
+  }
+  sys.pattern = build_pattern_matrix(faces, nf, sys.var, 2 * sys.n_free);
+  // Coarser supernode amalgamation than CHOLMOD's default (nrelax 4/16/48, zrelax 0.8/0.1/0.05):
+  // a little more fill, larger dense blocks. Measured on the bunny's final-level system (70k
+  // unknowns): 0.34 -> 0.28 s per factorization; igea's (270k): 1.44 -> 1.31 s.
+  cholesky.cholmod().nrelax[0] = 16;
+  cholesky.cholmod().nrelax[1] = 64;
+  cholesky.cholmod().nrelax[2] = 128;
+  cholesky.cholmod().zrelax[0] = 0.9;
+  cholesky.cholmod().zrelax[1] = 0.3;
+  cholesky.cholmod().zrelax[2] = 0.15;
+  // The pattern is fixed, so one symbolic analysis serves every step.
+  cholesky.analyzePattern(sys.pattern.matrix);
+  huge_page_factor(cholesky.factor(), cholesky.cholmod());
+  sys.analysed = true;
+}
+
+}  // namespace
+
+void PreparedNewtonSystemDeleter::operator()(PreparedNewtonSystem* p) const {
+  delete p;
+}
+
+PreparedNewtonSystemPtr prepare_newton_system(const std::vector<Face>& faces, Index n_vertices,
+                                              const GlobalNewtonOptions& options) {
+  PreparedNewtonSystemPtr sys(new PreparedNewtonSystem);
+  set_up_system(*sys, faces, static_cast<Index>(faces.size()), n_vertices, nullptr,
+                options.nested_dissection_vertices);
+  return sys;
+}
+
 GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOptions& stretch,
                                 const GlobalNewtonOptions& options) {
   GlobalNewtonStats st;
   const std::vector<Face>& faces = *pr.faces;
   const Index nf = pr.n_faces, nv = pr.n_vertices;
   const int threads = std::max(1, options.threads);
-  std::vector<int> var(nv, -1);
-  int n_free = 0;
-  for (Index v = 0; v < nv; ++v)
-    if (!(pr.fixed && pr.fixed[v])) var[v] = n_free++;
-  if (n_free == 0 || options.max_iterations <= 0) return st;
-  const int n_unknowns = 2 * n_free;
-  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> cholesky;
-  if (n_free >= options.nested_dissection_vertices) {
-    // Unknowns renumbered in nested-dissection order, factorized in that (natural) order.
-    const std::vector<int> order =
-        nested_dissection(*pr.faces, pr.n_faces, var, n_free, cholesky.cholmod());
-    if (!order.empty()) {
-      std::vector<int> rank(static_cast<std::size_t>(n_free));
-      for (int k = 0; k < n_free; ++k) rank[order[k]] = k;
-      for (Index v = 0; v < nv; ++v)
-        if (var[v] >= 0) var[v] = rank[var[v]];
-      cholesky.cholmod().nmethods = 1;
-      cholesky.cholmod().method[0].ordering = CHOLMOD_NATURAL;
-    }
+  if (options.max_iterations <= 0) return st;
+  // The prepared system (same topology, another vertex numbering) or one set up here.
+  std::unique_ptr<PreparedNewtonSystem> own;
+  PreparedNewtonSystem* sys = nullptr;
+  std::vector<int> var;
+  if (pr.prepared && pr.prepared_vertex && !pr.fixed && pr.prepared->analysed &&
+      pr.prepared->n_vertices == nv && pr.prepared->n_free == nv) {
+    sys = pr.prepared;
+    var.resize(nv);
+    for (Index v = 0; v < nv; ++v) var[v] = sys->var[pr.prepared_vertex[v]];
+  } else {
+    Stopwatch analyze_watch;
+    own = std::make_unique<PreparedNewtonSystem>();
+    set_up_system(*own, faces, nf, nv, pr.fixed, options.nested_dissection_vertices);
+    st.seconds_solve += analyze_watch.seconds();
+    sys = own.get();
+    var = sys->var;
   }
+  const int n_free = sys->n_free;
+  if (n_free == 0 || !sys->analysed) return st;
+  const int n_unknowns = 2 * n_free;
+  SupernodalLLT& cholesky = sys->cholesky;
+  Pattern& pattern = sys->pattern;
+  assign_face_slots(pattern, faces, nf, var);
 
   auto metric = [&](Index f) { return pr.face_metric ? &pr.face_metric[f] : nullptr; };
   std::vector<double> fe(nf);
@@ -430,28 +527,12 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
   std::vector<Vec6> grad(std::min<Index>(nf, kChunk));
   std::vector<Mat6> hess(std::min<Index>(nf, kChunk));
   Eigen::VectorXd G(n_unknowns), D(n_unknowns);
-  Pattern pattern = build_pattern(faces, nf, var, n_unknowns);
   SpMat& H = pattern.matrix;
-  // Coarser supernode amalgamation than CHOLMOD's default (nrelax 4/16/48, zrelax 0.8/0.1/0.05):
-  // a little more fill, larger dense blocks. Measured on the bunny's final-level system (70k
-  // unknowns): 0.34 -> 0.28 s per factorization; igea's (270k): 1.44 -> 1.31 s.
-  cholesky.cholmod().nrelax[0] = 16;
-  cholesky.cholmod().nrelax[1] = 64;
-  cholesky.cholmod().nrelax[2] = 128;
-  cholesky.cholmod().zrelax[0] = 0.9;
-  cholesky.cholmod().zrelax[1] = 0.3;
-  cholesky.cholmod().zrelax[2] = 0.15;
   double ecur = total(pr.sphere);
   st.energy_before = st.energy_after = ecur;
   if (!std::isfinite(ecur)) return st;
-  // OpenBLAS stays pinned to one thread for the whole call (its only BLAS use is CHOLMOD), and
-  // the pattern is fixed, so one symbolic analysis serves every step.
+  // OpenBLAS stays pinned to one thread for the whole call (its only BLAS use is CHOLMOD).
   const ScopedSerialBlas serial;
-  {
-    Stopwatch analyze_watch;
-    cholesky.analyzePattern(H);
-    st.seconds_solve += analyze_watch.seconds();
-  }
 
   // Lagged factorization (Shamanskii): after a step with a fresh factor, further steps reuse
   // it with the new gradient while they keep decreasing the energy well; those steps cost a

@@ -11,12 +11,23 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "globe/core/types.h"
 #include "globe/sphere/stretch.h"
 
 namespace globe::detail {
+
+/// The topology-only part of a Newton system (unknown numbering, nested-dissection order,
+/// sparse pattern, CHOLMOD's symbolic analysis and the factor's storage), made by
+/// prepare_newton_system before the sphere points exist — e.g. on the input mesh while the
+/// progressive mesh is built, for the final level, which has the input's topology.
+struct PreparedNewtonSystem;
+struct PreparedNewtonSystemDeleter {
+  void operator()(PreparedNewtonSystem* p) const;
+};
+using PreparedNewtonSystemPtr = std::unique_ptr<PreparedNewtonSystem, PreparedNewtonSystemDeleter>;
 
 struct GlobalNewtonProblem {
   const std::vector<Face>* faces = nullptr;
@@ -27,6 +38,11 @@ struct GlobalNewtonProblem {
   const double* face_weight = nullptr;
   const std::uint8_t* fixed = nullptr;      // may be null
   const FaceMetric* face_metric = nullptr;  // may be null: per-face inverse metric (stretch.h)
+  /// May be null: a system prepared on the same faces in another vertex numbering (no fixed
+  /// vertices); problem vertex v is its vertex prepared_vertex[v]. global_newton uses it (and
+  /// changes it) instead of setting one up; ignored if the sizes do not match.
+  PreparedNewtonSystem* prepared = nullptr;
+  const Index* prepared_vertex = nullptr;
 };
 
 struct GlobalNewtonOptions {
@@ -78,6 +94,12 @@ struct GlobalNewtonStats {
   double seconds_solve = 0.0;
   double seconds_line_search = 0.0;
 };
+
+/// The system global_newton would set up for these faces (all vertices free), computed ahead.
+/// Only the topology matters; the caller maps its vertices to `faces`' numbering through
+/// GlobalNewtonProblem::prepared_vertex. Thread-safe with respect to other calls.
+PreparedNewtonSystemPtr prepare_newton_system(const std::vector<Face>& faces, Index n_vertices,
+                                              const GlobalNewtonOptions& options);
 
 /// Up to `max_iterations` steps; stops when no step is accepted, or when an accepted step lowers
 /// the energy by less than `relative_tolerance` and was either a full step or had a relative
