@@ -6,12 +6,12 @@
 // report.json. An open input's holes are closed as `globe param` closes them (deterministic), and
 // its PREFIX.ply holds the closed mesh. --modulate-metric (beyond the paper, §7) parametrizes with
 // the D → S map's metric so that the stretch of D → M is minimized directly.
-#include <tbb/task_group.h>
-
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <future>
 #include <memory>
+#include <optional>
 
 #include "cli_common.h"
 #include "globe/core/atomic_file.h"
@@ -110,7 +110,7 @@ void run_remesh(const RemeshArgs& a) {
   o.n = a.n > 0 ? a.n : default_n(type);
   o.map.kind = parse_domain_map_kind(a.map);
   const bool metrics = !a.no_metrics;
-  o.metrics = false;  // measured below, while the files are written
+  o.metrics = metrics;
   o.optimize_orientation = !a.keep_orientation;
   o.orient.starts = a.orient_starts;
   o.split = parse_cell_split(a.split);
@@ -128,9 +128,27 @@ void run_remesh(const RemeshArgs& a) {
   PipelineInput pin = prepare_for_pipeline(raw, a.pipeline);
   notes = pin.notes;
   o.modulate_metric = a.modulate_metric;
+  // What does not depend on the parametrization is prepared on a second thread meanwhile: the
+  // domain grid and maps, and (when parametrizing here) the input's closest-point tree. The
+  // progressive-mesh build at the start of the parametrization is serial, so this mostly fills
+  // the idle core.
+  struct Early {
+    std::optional<RemeshDomain> domain;
+    std::optional<AccuracyReference> accuracy;
+  };
+  std::future<Early> early;
+  auto start_early = [&](const Mesh* reference) {
+    early = std::async(std::launch::async, [o, reference] {
+      Early e;
+      e.domain.emplace(prepare_remesh_domain(o));
+      if (reference) e.accuracy.emplace(accuracy_reference(*reference));
+      return e;
+    });
+  };
   if (!a.param.empty()) {
     std::string ply = a.param;
     if (ply.size() < 4 || ply.substr(ply.size() - 4) != ".ply") ply += ".ply";
+    start_early(nullptr);  // the mesh is known only after reading the PLY
     Mesh param_mesh;
     sphere = read_param_points(ply, &param_mesh);
     if (a.modulate_metric) {
@@ -175,6 +193,7 @@ void run_remesh(const RemeshArgs& a) {
     }
   } else {
     mesh = pin.mesh;
+    start_early(metrics ? &mesh : nullptr);
     SphereParamOptions po;
     po.effort = a.effort;
     po.reproducible = a.reproducible;
@@ -189,34 +208,18 @@ void run_remesh(const RemeshArgs& a) {
   }
   const double seconds_read = watch.seconds() - seconds_param;
 
-  RemeshResult r = remesh_geometry_image(mesh, sphere, o, progress);
-  // The files and the accuracy measurement are independent: write on a worker while comparing
-  // here (compare reports progress, which must stay on this thread).
+  Early prepared_early = early.get();
+  // The files are written while the stretch and the accuracy are measured.
   double seconds_write = 0.0;
-  std::exception_ptr write_error, compare_error;
-  tbb::task_group writer;
-  writer.run([&] {
+  RemeshPrepared prepared;
+  prepared.domain = &*prepared_early.domain;
+  if (prepared_early.accuracy) prepared.accuracy = &*prepared_early.accuracy;
+  prepared.beside_metrics = [&](const RemeshResult& partial) {
     Stopwatch w;
-    try {
-      write_remesh_files(a.output, r);
-    } catch (...) {
-      write_error = std::current_exception();
-    }
+    write_remesh_files(a.output, partial);
     seconds_write = w.seconds();
-  });
-  try {
-    if (metrics) {
-      Stopwatch cw;
-      r.accuracy = remesh_accuracy(mesh, r, o.compare, progress);
-      r.seconds_compare = cw.seconds();
-      r.seconds_metrics += r.seconds_compare;
-    }
-  } catch (...) {
-    compare_error = std::current_exception();
-  }
-  writer.wait();
-  if (write_error) std::rethrow_exception(write_error);
-  if (compare_error) std::rethrow_exception(compare_error);
+  };
+  RemeshResult r = remesh_geometry_image(mesh, sphere, o, progress, prepared);
 
   nlohmann::json j;
   j["input"] = a.input;
@@ -271,11 +274,12 @@ void run_remesh(const RemeshArgs& a) {
     j["bbox_diagonal"] = r.accuracy.bbox_diagonal;
     j["metric_samples"] = r.accuracy.samples;
   }
-  j["seconds"] = {{"read", seconds_read},       {"param", seconds_param},
-                  {"domain", r.seconds_domain}, {"locator", r.seconds_locator},
-                  {"orient", r.seconds_orient}, {"sampling", r.seconds_sampling},
-                  {"remesh", r.seconds_remesh}, {"metrics", r.seconds_metrics},
-                  {"write", seconds_write},     {"total", total.seconds()}};
+  j["seconds"] = {{"read", seconds_read},         {"param", seconds_param},
+                  {"domain", r.seconds_domain},   {"locator", r.seconds_locator},
+                  {"orient", r.seconds_orient},   {"sampling", r.seconds_sampling},
+                  {"remesh", r.seconds_remesh},   {"stretch", r.seconds_stretch},
+                  {"compare", r.seconds_compare}, {"metrics", r.seconds_metrics},
+                  {"write", seconds_write},       {"total", total.seconds()}};
   j["outputs"] = a.output;
   j["notes"] = notes;
   write_string_atomically(std::filesystem::path(a.output) / "report.json", j.dump(2) + "\n");

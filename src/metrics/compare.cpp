@@ -177,33 +177,13 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
   return distance_to_tree(x, target_tree(y), options, progress);
 }
 
-CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions& options,
-                             const Progress& progress) {
-  Stopwatch watch;
-  check_options(options);
-  check_faces(a, "mesh");
-  check_faces(b, "mesh");
-  // Both hierarchies at once (each build is sequential); the distances are parallel inside.
-  std::optional<TriangleBvh> tree_a, tree_b;
-  std::exception_ptr error_a, error_b;  // rethrown in a fixed order: same message every run
-  tbb::parallel_invoke(
-      [&] {
-        try {
-          tree_b.emplace(target_tree(b));
-        } catch (...) {
-          error_b = std::current_exception();
-        }
-      },
-      [&] {
-        try {
-          tree_a.emplace(target_tree(a));
-        } catch (...) {
-          error_a = std::current_exception();
-        }
-      });
-  if (error_b) std::rethrow_exception(error_b);
-  if (error_a) std::rethrow_exception(error_a);
-  DistancePass pass_ab(a, *tree_b, options), pass_ba(b, *tree_a, options);
+namespace {
+
+// Both passes against prebuilt trees (tree_a over a's faces, tree_b over b's).
+CompareResult compare_with_trees(const Mesh& a, const TriangleBvh& tree_a, const Mesh& b,
+                                 const TriangleBvh& tree_b, const CompareOptions& options,
+                                 const Progress& progress, const Stopwatch& watch) {
+  DistancePass pass_ab(a, tree_b, options), pass_ba(b, tree_a, options);
   DistancePass* passes[] = {&pass_ab, &pass_ba};
   run_passes(passes, progress ? Progress([&progress](std::string_view, double fraction) {
                return progress("compare", fraction);
@@ -225,6 +205,47 @@ CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions&
   r.samples = options.samples;
   r.seconds = watch.seconds();
   return r;
+}
+
+}  // namespace
+
+CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions& options,
+                             const Progress& progress) {
+  Stopwatch watch;
+  check_options(options);
+  check_faces(a, "mesh");
+  check_faces(b, "mesh");
+  // Both hierarchies at once; the distances are parallel inside.
+  std::optional<TriangleBvh> tree_a, tree_b;
+  std::exception_ptr error_a, error_b;  // rethrown in a fixed order: same message every run
+  tbb::parallel_invoke(
+      [&] {
+        try {
+          tree_b.emplace(target_tree(b));
+        } catch (...) {
+          error_b = std::current_exception();
+        }
+      },
+      [&] {
+        try {
+          tree_a.emplace(target_tree(a));
+        } catch (...) {
+          error_a = std::current_exception();
+        }
+      });
+  if (error_b) std::rethrow_exception(error_b);
+  if (error_a) std::rethrow_exception(error_a);
+  return compare_with_trees(a, *tree_a, b, *tree_b, options, progress, watch);
+}
+
+CompareResult compare_meshes(const Mesh& a, const TriangleBvh& tree_a, const Mesh& b,
+                             const CompareOptions& options, const Progress& progress) {
+  Stopwatch watch;
+  check_options(options);
+  check_faces(a, "mesh");
+  check_faces(b, "mesh");
+  const TriangleBvh tree_b = target_tree(b);
+  return compare_with_trees(a, tree_a, b, tree_b, options, progress, watch);
 }
 
 }  // namespace globe

@@ -8,6 +8,7 @@
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "globe/core/error.h"
@@ -27,6 +28,58 @@ SphereParamOptions remesh_param_options(const RemeshOptions& options, SpherePara
   return base;
 }
 
+RemeshDomain prepare_remesh_domain(const RemeshOptions& options) {
+  if (options.n < 1 || options.n > 4096)
+    throw_invalid_input("remesh: n must be in [1, 4096] (got " + std::to_string(options.n) + ")");
+  Stopwatch watch;
+  RemeshDomain d{.domain = options.domain,
+                 .n = options.n,
+                 .map = DomainMap(options.domain, options.map),
+                 .grid = make_domain_grid(options.domain, options.n)};
+  d.sphere_points = grid_sphere_points(d.grid, d.map);
+  if (options.split == CellSplit::CenterSample) {
+    // One more surface sample per cell inside a domain face: the centre of the cell on the
+    // domain (the midpoint of its default diagonal's domain points), mapped like the grid.
+    d.cells = grid_cells(d.grid);
+    d.cell_center_points.assign(d.cells.size(), Vec3::UnitZ());
+    tbb::parallel_for(std::size_t{0}, d.cells.size(), [&](std::size_t k) {
+      const GridCell& c = d.cells[k];
+      if (!c.inside_face) return;
+      const Index a = c.corners[c.default_diagonal_02 ? 0 : 1],
+                  b = c.corners[c.default_diagonal_02 ? 2 : 3];
+      d.cell_center_points[k] = d.map.to_sphere(0.5 * (d.grid.points[a] + d.grid.points[b]));
+    });
+  }
+  d.stretch_domain = stretch_domain_points(d.grid);
+  const DomainTessellation tess = tessellate_domain(options.domain, options.n);
+  d.stretch_efficiency_ds = stretch_efficiency_d2s(tess, map_tessellation(tess, d.map));
+  d.seconds = watch.seconds();
+  return d;
+}
+
+AccuracyReference accuracy_reference(const Mesh& mesh) {
+  // The original surface is the input without the faces that close its holes.
+  Mesh surface;
+  surface.positions = mesh.positions;
+  surface.name = mesh.name;
+  surface.faces.reserve(mesh.faces.size());
+  for (Index f = 0; f < mesh.n_faces(); ++f)
+    if (!mesh.is_hole_face(f)) surface.faces.push_back(mesh.faces[f]);
+  const Index nv = surface.n_vertices();
+  for (std::size_t f = 0; f < surface.faces.size(); ++f)
+    for (Index v : surface.faces[f])
+      if (v < 0 || v >= nv)
+        throw_invalid_input("mesh '" + mesh.name + "': face " + std::to_string(f) +
+                            " has vertex index " + std::to_string(v) + " outside [0, " +
+                            std::to_string(nv) + ")");
+  try {
+    TriangleBvh tree(surface.positions, surface.faces);
+    return {std::move(surface), std::move(tree)};
+  } catch (const Error&) {  // indices were checked: the only failure left is "no positive area"
+    throw_invalid_input("compare: mesh '" + mesh.name + "' has no face of positive area");
+  }
+}
+
 CompareResult remesh_accuracy(const Mesh& mesh, const RemeshResult& result,
                               const CompareOptions& options, const Progress& progress) {
   if (mesh.hole_faces.empty()) return compare_meshes(mesh, result.remesh.mesh, options, progress);
@@ -39,8 +92,14 @@ CompareResult remesh_accuracy(const Mesh& mesh, const RemeshResult& result,
   return compare_meshes(original, result.remesh.mesh, options, progress);
 }
 
+CompareResult remesh_accuracy(const AccuracyReference& reference, const RemeshResult& result,
+                              const CompareOptions& options, const Progress& progress) {
+  return compare_meshes(reference.surface, reference.tree, result.remesh.mesh, options, progress);
+}
+
 RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> sphere_points,
-                                   const RemeshOptions& options, const Progress& progress) {
+                                   const RemeshOptions& options, const Progress& progress,
+                                   const RemeshPrepared& prepared) {
   if (options.n < 1 || options.n > 4096)
     throw_invalid_input("remesh: n must be in [1, 4096] (got " + std::to_string(options.n) + ")");
   if (sphere_points.size() != mesh.positions.size())
@@ -48,13 +107,23 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
                         " sphere points but '" + mesh.name + "' has " +
                         std::to_string(mesh.n_vertices()) +
                         " vertices; it must be the parametrization of this mesh");
+  if (prepared.domain &&
+      (prepared.domain->domain != options.domain || prepared.domain->n != options.n ||
+       (options.split == CellSplit::CenterSample && prepared.domain->cells.empty())))
+    throw_invalid_input(
+        "remesh: the prepared domain is not prepare_remesh_domain of these options (domain " +
+        domain_name(prepared.domain->domain) + " n " + std::to_string(prepared.domain->n) + " vs " +
+        domain_name(options.domain) + " n " + std::to_string(options.n) + ")");
   Stopwatch total, watch;
   RemeshResult r;
   report_progress(progress, "domain", 0.0);
-  r.grid = make_domain_grid(options.domain, options.n);
-  const DomainMap map(options.domain, options.map);
-  r.sphere_points = grid_sphere_points(r.grid, map);
-  r.seconds_domain = watch.seconds();
+  std::optional<RemeshDomain> own;
+  const RemeshDomain& dom =
+      prepared.domain ? *prepared.domain : own.emplace(prepare_remesh_domain(options));
+  const DomainMap& map = dom.map;
+  r.grid = dom.grid;
+  r.sphere_points = dom.sphere_points;
+  r.seconds_domain = dom.seconds;
 
   watch.reset();
   report_progress(progress, "locator", 0.0);
@@ -128,18 +197,10 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
   watch.reset();
   BuildRemeshOptions bo{.split = options.split};
   if (options.split == CellSplit::CenterSample) {
-    // One more surface sample per cell inside a domain face: the centre of the cell on the
-    // domain (the midpoint of its default diagonal's domain points), mapped like the grid.
-    const std::vector<GridCell> cells = grid_cells(r.grid);
+    const std::vector<GridCell>& cells = dom.cells;
     const Mat3 Rt = r.orientation.rotation.transpose();
-    std::vector<Vec3> queries(cells.size(), Vec3::UnitZ());
-    tbb::parallel_for(std::size_t{0}, cells.size(), [&](std::size_t k) {
-      const GridCell& c = cells[k];
-      if (!c.inside_face) return;
-      const Index a = c.corners[c.default_diagonal_02 ? 0 : 1],
-                  b = c.corners[c.default_diagonal_02 ? 2 : 3];
-      queries[k] = Rt * map.to_sphere(0.5 * (r.grid.points[a] + r.grid.points[b]));
-    });
+    std::vector<Vec3> queries(cells.size());
+    for (std::size_t k = 0; k < cells.size(); ++k) queries[k] = Rt * dom.cell_center_points[k];
     SampleOptions so = options.sample;
     so.normals = so.colors = so.texcoords = false;
     SurfaceSamples centre = sample_surface(mesh, locator, queries, so);
@@ -157,41 +218,55 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
 
   watch.reset();
   report_progress(progress, "metrics", 0.0);
-  // The stretch measures run beside the accuracy measurement (which reports progress, so it
-  // stays on this thread); they write disjoint fields of r.
-  tbb::task_group stretch_task;
-  stretch_task.run([&] {
-    Stopwatch sw;
-    const std::vector<Vec3> dom = stretch_domain_points(r.grid);
-    r.stretch_dm = stretch_efficiency_dm(dom, r.samples.positions, r.remesh.sample_faces);
-    {
-      const DomainTessellation tess = tessellate_domain(options.domain, options.n);
-      r.stretch_efficiency_ds = stretch_efficiency_d2s(tess, map_tessellation(tess, map));
+  // The stretch measures and prepared.beside_metrics run on workers beside the accuracy
+  // measurement (which reports progress, so it stays on this thread); the stretch writes fields
+  // of r that neither of the others reads. Errors are rethrown in a fixed order.
+  std::exception_ptr stretch_error, accuracy_error, beside_error;
+  tbb::task_group side;
+  side.run([&] {
+    try {
+      Stopwatch sw;
+      r.stretch_dm =
+          stretch_efficiency_dm(dom.stretch_domain, r.samples.positions, r.remesh.sample_faces);
+      r.stretch_efficiency_ds = dom.stretch_efficiency_ds;
+      if (options.stretch_sm) {
+        // Hole faces get weight 0: the efficiency is the real surface's (shrunken hole faces
+        // would dominate it even at the parametrization's 1e-6), the embedding check covers
+        // every face.
+        StretchOptions so;
+        so.hole_face_weight = 0.0;
+        const StretchResult st = measure_stretch(mesh, sphere_points, so);
+        r.stretch_efficiency_sm = st.stretch_efficiency;
+        r.flipped_triangles = st.flipped_triangles;
+        r.spherical_area = st.spherical_area;
+      }
+      r.seconds_stretch = sw.seconds();
+    } catch (...) {
+      stretch_error = std::current_exception();
     }
-    if (options.stretch_sm) {
-      // Hole faces get weight 0: the efficiency is the real surface's (shrunken hole faces would
-      // dominate it even at the parametrization's 1e-6), the embedding check covers every face.
-      StretchOptions so;
-      so.hole_face_weight = 0.0;
-      const StretchResult st = measure_stretch(mesh, sphere_points, so);
-      r.stretch_efficiency_sm = st.stretch_efficiency;
-      r.flipped_triangles = st.flipped_triangles;
-      r.spherical_area = st.spherical_area;
-    }
-    r.seconds_stretch = sw.seconds();
   });
-  std::exception_ptr accuracy_error;
+  if (prepared.beside_metrics)
+    side.run([&] {
+      try {
+        prepared.beside_metrics(r);
+      } catch (...) {
+        beside_error = std::current_exception();
+      }
+    });
   try {
     if (options.metrics) {
       Stopwatch cw;
-      r.accuracy = remesh_accuracy(mesh, r, options.compare, progress);
+      r.accuracy = prepared.accuracy
+                       ? remesh_accuracy(*prepared.accuracy, r, options.compare, progress)
+                       : remesh_accuracy(mesh, r, options.compare, progress);
       r.seconds_compare = cw.seconds();
     }
   } catch (...) {
     accuracy_error = std::current_exception();
   }
-  stretch_task.wait();  // rethrows a stretch error first
-  if (accuracy_error) std::rethrow_exception(accuracy_error);
+  side.wait();
+  for (const std::exception_ptr& e : {stretch_error, accuracy_error, beside_error})
+    if (e) std::rethrow_exception(e);
   r.seconds_metrics = watch.seconds();
   r.seconds = total.seconds();
   return r;

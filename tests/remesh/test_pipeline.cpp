@@ -107,6 +107,50 @@ TEST(Remesh, RejectsBadInput) {
   EXPECT_THROW(remesh_geometry_image(c.mesh, wrong, options(DomainType::Octahedron, 4)), Error);
 }
 
+TEST(Remesh, PreparedDomainAndAccuracyGiveTheSameResult) {
+  // prepare_remesh_domain and accuracy_reference done beforehand (as globe remesh does while it
+  // parametrizes) change nothing, bit for bit; beside_metrics sees the remesh and its errors
+  // surface after the measurements.
+  Radial c = ellipsoid();
+  c.mesh.hole_faces.assign(c.mesh.faces.size(), 0);
+  c.mesh.hole_faces[3] = 1;  // the accuracy is measured on the real surface only
+  for (DomainType t : {DomainType::Octahedron, DomainType::Cube}) {
+    RemeshOptions o = options(t, 8);
+    o.stretch_sm = true;
+    const RemeshResult plain = remesh_geometry_image(c.mesh, c.sphere, o);
+    const RemeshDomain domain = prepare_remesh_domain(o);
+    const AccuracyReference reference = accuracy_reference(c.mesh);
+    EXPECT_EQ(reference.surface.n_faces(), c.mesh.n_faces() - 1);
+    Index beside_faces = -1;
+    RemeshPrepared prepared{.domain = &domain, .accuracy = &reference};
+    prepared.beside_metrics = [&](const RemeshResult& r) {
+      beside_faces = r.remesh.mesh.n_faces();
+    };
+    const RemeshResult early = remesh_geometry_image(c.mesh, c.sphere, o, {}, prepared);
+    const std::string what = domain_name(t);
+    EXPECT_EQ(beside_faces, plain.remesh.mesh.n_faces()) << what;
+    EXPECT_EQ(early.remesh.mesh.positions, plain.remesh.mesh.positions) << what;
+    EXPECT_EQ(early.remesh.mesh.faces, plain.remesh.mesh.faces) << what;
+    EXPECT_EQ(early.accuracy.psnr_db, plain.accuracy.psnr_db) << what;
+    EXPECT_GT(early.accuracy.psnr_db, 20.0) << what;
+    EXPECT_EQ(early.accuracy.hausdorff, plain.accuracy.hausdorff) << what;
+    EXPECT_EQ(early.stretch_dm.efficiency, plain.stretch_dm.efficiency) << what;
+    EXPECT_EQ(early.stretch_efficiency_ds, plain.stretch_efficiency_ds) << what;
+    EXPECT_EQ(early.stretch_efficiency_sm, plain.stretch_efficiency_sm) << what;
+    prepared.beside_metrics = [](const RemeshResult&) { throw_io_error("disk full"); };
+    try {
+      remesh_geometry_image(c.mesh, c.sphere, o, {}, prepared);
+      FAIL() << "expected the beside_metrics error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("disk full"), std::string::npos) << e.what();
+    }
+    // A domain prepared for other options is rejected.
+    RemeshOptions other = o;
+    other.n = 4;
+    EXPECT_THROW(remesh_geometry_image(c.mesh, c.sphere, other, {}, {.domain = &domain}), Error);
+  }
+}
+
 TEST(Lod, EveryLevelIsClosedGenus0AndLevelOneIsThePolyhedron) {
   const Radial c = ellipsoid();
   for (DomainType t : kDomains) {

@@ -11,6 +11,7 @@
 
 #include "globe/core/progress.h"
 #include "globe/mesh/mesh.h"
+#include "globe/metrics/triangle_bvh.h"
 
 namespace globe {
 
@@ -56,5 +57,10 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
 /// against B (e.g. the remesh). Throws like surface_distance.
 CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions& options = {},
                              const Progress& progress = {});
+
+/// The same with A's closest-point tree built beforehand (`TriangleBvh(a.positions, a.faces)`,
+/// e.g. while other work ran): identical results. Throws like compare_meshes.
+CompareResult compare_meshes(const Mesh& a, const TriangleBvh& tree_a, const Mesh& b,
+                             const CompareOptions& options = {}, const Progress& progress = {});
 
 }  // namespace globe

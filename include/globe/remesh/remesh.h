@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -23,6 +24,7 @@
 #include "globe/mesh/mesh.h"
 #include "globe/metrics/compare.h"
 #include "globe/metrics/stretch_dm.h"
+#include "globe/metrics/triangle_bvh.h"
 #include "globe/remesh/orient.h"
 #include "globe/remesh/sample.h"
 #include "globe/sphere/parametrize.h"
@@ -133,6 +135,41 @@ struct RemeshOptions {
 /// DomainMap throws (IoError for a missing optimized map file).
 SphereParamOptions remesh_param_options(const RemeshOptions& options, SphereParamOptions base = {});
 
+/// What a remesh needs that depends only on the domain, n and map — not on the mesh or its
+/// parametrization — so that it can be prepared while the parametrization runs (its
+/// progressive-mesh build is serial and leaves a core free).
+struct RemeshDomain {
+  DomainType domain = DomainType::Octahedron;
+  int n = 0;
+  DomainMap map;    ///< D → S (options.map)
+  DomainGrid grid;  ///< the unfolded sample grid (D → I)
+  /// #S: ψ(d) of every grid sample, in the map's own frame (before any orientation).
+  std::vector<Vec3> sphere_points = {};
+  /// CellSplit::CenterSample only (else empty): grid_cells(grid), and per cell ψ of its domain
+  /// centre (the midpoint of the default diagonal's domain points; +z for cells not inside a
+  /// domain face, which are never split by the centre rule).
+  std::vector<GridCell> cells = {};
+  std::vector<Vec3> cell_center_points = {};
+  std::vector<Vec3> stretch_domain = {};  ///< stretch_domain_points(grid)
+  double stretch_efficiency_ds = 0.0;     ///< D → S on the n-tessellation
+  double seconds = 0.0;                   ///< wall-clock time of prepare_remesh_domain
+};
+
+/// Builds the RemeshDomain of options.domain / options.n / options.map / options.split. Throws
+/// globe::Error(InvalidInput) for a bad n, IoError when an optimized domain map file is missing.
+RemeshDomain prepare_remesh_domain(const RemeshOptions& options);
+
+/// The input side of the accuracy measurement, which depends only on the input: its real surface
+/// (`mesh` without hole faces) and that surface's closest-point tree.
+struct AccuracyReference {
+  Mesh surface;
+  TriangleBvh tree;
+};
+
+/// Builds the AccuracyReference of `mesh`. Throws globe::Error(InvalidInput) if it has no face of
+/// positive area outside its hole faces or a face index is out of range.
+AccuracyReference accuracy_reference(const Mesh& mesh);
+
 struct RemeshResult {
   DomainGrid grid;  ///< the unfolded sample grid (D → I)
   /// #S sphere points of the grid samples on the given parametrization's sphere: Rᵀ ψ(d) for
@@ -168,17 +205,34 @@ struct RemeshResult {
   double seconds = 0.0;           ///< total
 };
 
+/// Work done before remesh_geometry_image (every member optional).
+struct RemeshPrepared {
+  /// prepare_remesh_domain(options) for the same options (checked: domain and n).
+  const RemeshDomain* domain = nullptr;
+  /// accuracy_reference(mesh) of the mesh being remeshed; used when options.metrics.
+  const AccuracyReference* accuracy = nullptr;
+  /// Run on a worker while the stretch and the accuracy are measured, given the result without
+  /// its metrics (those fields are being written meanwhile): e.g. writing the files. Its error
+  /// is rethrown after the measurements' (fixed order).
+  std::function<void(const RemeshResult&)> beside_metrics = {};
+};
+
 /// Remeshes `mesh`, parametrized by `sphere_points` (#V unit vectors, an embedding), into a
 /// geometry image over options.domain. Throws globe::Error(InvalidInput) for a bad n or a
 /// parametrization of the wrong size, IoError when an optimized domain map file is missing.
+/// `prepared` supplies work done earlier (RemeshPrepared). The stretch measures, the accuracy
+/// (this thread, which reports its progress) and prepared.beside_metrics run concurrently.
 RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> sphere_points,
-                                   const RemeshOptions& options = {},
-                                   const Progress& progress = {});
+                                   const RemeshOptions& options = {}, const Progress& progress = {},
+                                   const RemeshPrepared& prepared = {});
 
 /// The accuracy of a remesh: compare_meshes (metrics/compare.h) of the input's real surface
 /// (`mesh` without its hole faces) against result.remesh.mesh. `mesh` must be the mesh that was
 /// remeshed. Throws like compare_meshes.
 CompareResult remesh_accuracy(const Mesh& mesh, const RemeshResult& result,
+                              const CompareOptions& options = {}, const Progress& progress = {});
+/// The same from the input's prebuilt AccuracyReference (identical numbers).
+CompareResult remesh_accuracy(const AccuracyReference& reference, const RemeshResult& result,
                               const CompareOptions& options = {}, const Progress& progress = {});
 
 /// Writes geometry.exr (float32 RGB = XYZ, RGBA with A = mask when some samples are invalid),
