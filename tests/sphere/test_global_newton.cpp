@@ -18,7 +18,9 @@ struct NewtonRun {
   std::vector<Vec3> sphere;
 };
 
-NewtonRun run(const Mesh& m, const detail::GlobalNewtonOptions& o) {
+NewtonRun run(const Mesh& m, const detail::GlobalNewtonOptions& o,
+              detail::PreparedNewtonSystem* prepared = nullptr,
+              const Index* prepared_vertex = nullptr) {
   const double scale = std::sqrt(kFourPi / surface_area(m));
   std::vector<Vec3> pos(m.positions.size());
   NewtonRun r;
@@ -34,6 +36,8 @@ NewtonRun run(const Mesh& m, const detail::GlobalNewtonOptions& o) {
   p.positions = pos.data();
   p.sphere = r.sphere.data();
   p.face_weight = weight.data();
+  p.prepared = prepared;
+  p.prepared_vertex = prepared_vertex;
   StretchOptions s;
   s.max_piece_chord = 0.3;
   s.max_subdivision_levels = 3;
@@ -81,6 +85,33 @@ TEST(GlobalNewton, NestedDissectionIsThreadIndependent) {
   const NewtonRun b = run(m, o);
   ASSERT_EQ(a.sphere.size(), b.sphere.size());
   for (std::size_t v = 0; v < a.sphere.size(); ++v) ASSERT_EQ(a.sphere[v], b.sphere[v]) << v;
+}
+
+// The final level of parametrize_sphere uses a system prepared on the input mesh while the
+// progressive mesh (another vertex numbering) is built: with the vertices relabelled and the
+// faces in the same order, the steps must be exactly those of the system set up in place.
+TEST(GlobalNewton, PreparedSystemInAnotherNumberingGivesTheSameSteps) {
+  Mesh m = shapes::icosphere(4);
+  for (Vec3& p : m.positions) p = Vec3(1.5 * p.x(), p.y() + 0.2 * p.z() * p.z(), p.z());
+  const Index nv = m.n_vertices();
+  std::vector<Index> to_original(nv);  // relabelled vertex i is original vertex to_original[i]
+  for (Index i = 0; i < nv; ++i) to_original[i] = (i * 5 + 3) % nv;  // nv = 2562, gcd(5, nv) = 1
+  std::vector<Index> to_relabelled(nv);
+  for (Index i = 0; i < nv; ++i) to_relabelled[to_original[i]] = i;
+  Mesh r = m;
+  for (Index i = 0; i < nv; ++i) r.positions[i] = m.positions[to_original[i]];
+  for (Face& f : r.faces)
+    for (Index& c : f) c = to_relabelled[c];
+  detail::GlobalNewtonOptions o;
+  o.max_iterations = 4;
+  o.nested_dissection_vertices = 1;
+  o.threads = 2;
+  const NewtonRun a = run(m, o);
+  detail::PreparedNewtonSystemPtr prepared = detail::prepare_newton_system(m.faces, nv, o);
+  const NewtonRun b = run(r, o, prepared.get(), to_original.data());
+  EXPECT_GE(b.stats.factorizations, 2);
+  EXPECT_EQ(a.stats.iterations, b.stats.iterations);
+  for (Index i = 0; i < nv; ++i) ASSERT_EQ(b.sphere[i], a.sphere[to_original[i]]) << i;
 }
 
 }  // namespace

@@ -138,6 +138,26 @@ TEST(Parametrize, DeterministicAcrossThreadCounts) {
   EXPECT_EQ(a.stretch_efficiency, b.stretch_efficiency);
 }
 
+// Above 8192 vertices the final level's Newton system is set up ahead: on a second thread
+// while the progressive mesh is built (threads = 2), inline otherwise, and by the overload
+// taking a ready progressive mesh. All three must give the same map.
+TEST(Parametrize, FinalSystemAheadGivesTheSameMapEveryWay) {
+  Mesh m = shapes::icosphere(5);  // 10,242 vertices
+  for (Vec3& p : m.positions) p = Vec3(1.6 * p.x(), p.y() + 0.2 * p.x() * p.x(), 0.8 * p.z());
+  const SphereParamOptions o2{.effort = 0, .threads = 2};
+  const SphereParamResult a = parametrize_sphere(m, o2);
+  const SphereParamResult b = parametrize_sphere(m, {.effort = 0, .threads = 1});
+  const ProgressiveMeshResult pmr = build_progressive_mesh(m, o2.pm);
+  const SphereParamResult c = parametrize_sphere(m, pmr.pm, o2);
+  expect_embedding(m, a);
+  ASSERT_EQ(a.sphere_points.size(), b.sphere_points.size());
+  ASSERT_EQ(a.sphere_points.size(), c.sphere_points.size());
+  for (std::size_t v = 0; v < a.sphere_points.size(); ++v) {
+    ASSERT_EQ(a.sphere_points[v], b.sphere_points[v]) << v;
+    ASSERT_EQ(a.sphere_points[v], c.sphere_points[v]) << v;
+  }
+}
+
 TEST(Parametrize, PaperLineSearchMethodWorks) {
   const Mesh m = shapes::icosphere(2);
   SphereParamOptions o{.effort = 0};

@@ -524,6 +524,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
   };
 
   std::vector<Vec3> U(nv), W(nv), cand(nv), cand2(nv);
+  std::vector<double> fa(nf);  // per-face spherical areas of a trial step
   std::vector<Vec6> grad(std::min<Index>(nf, kChunk));
   std::vector<Mat6> hess(std::min<Index>(nf, kChunk));
   Eigen::VectorXd G(n_unknowns), D(n_unknowns);
@@ -660,20 +661,25 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     // Energy of the step t·D written into `out`, +inf if a triangle would flip or the degree
     // changed (all triangles positive and total area 4π: still an embedding).
     auto feasible_step = [&](double t, std::vector<Vec3>& out) {
-      for (Index v = 0; v < nv; ++v) {
+      parallel_faces(nv, threads, [&](Index v) {
         const int k = var[v];
         out[v] =
             k < 0 ? pr.sphere[v]
                   : Vec3((pr.sphere[v] + t * (D[2 * k] * U[v] + D[2 * k + 1] * W[v])).normalized());
-      }
-      for (Index f = 0; f < nf; ++f) {
+      });
+      // Per-face areas in parallel (0 marks a triangle that is not positive), summed in face
+      // order: the same sum for any thread count.
+      parallel_faces(nf, threads, [&](Index f) {
         const Face& tf = faces[f];
-        if (!is_positive_spherical_triangle(out[tf[0]], out[tf[1]], out[tf[2]])) return false;
-      }
+        fa[f] = is_positive_spherical_triangle(out[tf[0]], out[tf[1]], out[tf[2]])
+                    ? std::max(spherical_triangle_area(out[tf[0]], out[tf[1]], out[tf[2]]),
+                               std::numeric_limits<double>::min())
+                    : 0.0;
+      });
       double area = 0.0;
       for (Index f = 0; f < nf; ++f) {
-        const Face& tf = faces[f];
-        area += spherical_triangle_area(out[tf[0]], out[tf[1]], out[tf[2]]);
+        if (fa[f] == 0.0) return false;
+        area += fa[f];
       }
       return std::abs(area - kFourPi) <= 1e-6 * kFourPi;
     };
