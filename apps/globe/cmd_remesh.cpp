@@ -209,15 +209,18 @@ void run_remesh(const RemeshArgs& a) {
   const double seconds_read = watch.seconds() - seconds_param;
 
   Early prepared_early = early.get();
-  // The files are written while the stretch and the accuracy are measured.
+  // The files are written (and the remesh's boundary counted) while the stretch and the
+  // accuracy are measured.
   double seconds_write = 0.0;
   RemeshPrepared prepared;
   prepared.domain = &*prepared_early.domain;
   if (prepared_early.accuracy) prepared.accuracy = &*prepared_early.accuracy;
+  Index remesh_boundary_loops = 0;
   prepared.beside_metrics = [&](const RemeshResult& partial) {
     Stopwatch w;
     write_remesh_files(a.output, partial);
     seconds_write = w.seconds();
+    remesh_boundary_loops = static_cast<Index>(find_boundary_loops(partial.remesh.mesh).size());
   };
   RemeshResult r = remesh_geometry_image(mesh, sphere, o, progress, prepared);
 
@@ -235,7 +238,7 @@ void run_remesh(const RemeshArgs& a) {
   j["faces"] = r.remesh.mesh.n_faces();
   add_hole_report(j, pin);
   j["non_hole_vertices"] = r.remesh.mesh.n_vertices();
-  j["remesh_boundary_loops"] = static_cast<Index>(find_boundary_loops(r.remesh.mesh).size());
+  j["remesh_boundary_loops"] = remesh_boundary_loops;
   j["invalid_samples"] = r.samples.invalid_samples;
   j["hole_cell_samples"] = r.hole_cell_samples;
   j["unlocated_samples"] = r.samples.unlocated_samples;

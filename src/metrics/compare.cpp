@@ -5,12 +5,14 @@
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <optional>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "globe/core/error.h"
@@ -139,24 +141,27 @@ class DistancePass {
   std::vector<double> block_sq_, block_sum_, block_max_;
 };
 
-// Runs every block of `passes` (in one parallel loop, so the two directions of compare_meshes
-// overlap instead of each ending on a serial tail) in a few rounds, so that progress is reported
-// (and cancellation honoured) from this thread only.
+// Runs every block of `passes` in one parallel loop (so the two directions of compare_meshes
+// overlap instead of each ending on a serial tail, and no barrier waits for a slow block).
+// Progress is reported, and cancellation honoured, only from the calling thread: whenever it
+// finishes a block, with the fraction of blocks done by all threads.
 void run_passes(std::span<DistancePass* const> passes, const Progress& progress) {
   std::vector<std::pair<DistancePass*, std::size_t>> jobs;
   for (DistancePass* p : passes)
     for (std::size_t b = 0; b < p->n_blocks(); ++b) jobs.emplace_back(p, b);
-  constexpr std::size_t kRounds = 20;
-  const std::size_t n = jobs.size();
-  for (std::size_t r = 0; r < kRounds; ++r) {
-    const std::size_t lo = n * r / kRounds, hi = n * (r + 1) / kRounds;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(lo, hi, 1),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t k = range.begin(); k != range.end(); ++k)
-                          jobs[k].first->run_block(jobs[k].second);
-                      });
-    report_progress(progress, "surface distance", static_cast<double>(r + 1) / kRounds);
-  }
+  const double n = static_cast<double>(jobs.size());
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<std::size_t> done{0};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size(), 1),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                        jobs[k].first->run_block(jobs[k].second);
+                        const std::size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
+                        if (progress && std::this_thread::get_id() == caller)
+                          report_progress(progress, "surface distance", static_cast<double>(d) / n);
+                      }
+                    });
+  report_progress(progress, "surface distance", 1.0);
 }
 
 SurfaceDistance distance_to_tree(const Mesh& x, const TriangleBvh& tree_y,
