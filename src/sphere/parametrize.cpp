@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <utility>
 
@@ -147,13 +148,17 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const SphereParamOptions&
   detail::PreparedNewtonSystemPtr ahead;
   std::thread worker;
   if (threads > 1 && final_system_ahead(mesh, options)) {
-    worker = std::thread([&] {
-      try {
-        ahead = detail::prepare_newton_system(mesh.faces, mesh.n_vertices(), {});
-      } catch (...) {
-        ahead.reset();  // set up later by global_newton itself
-      }
-    });
+    try {
+      worker = std::thread([&] {
+        try {
+          ahead = detail::prepare_newton_system(mesh.faces, mesh.n_vertices(), {});
+        } catch (...) {
+          ahead.reset();  // set up later by global_newton itself
+        }
+      });
+    } catch (const std::system_error&) {
+      // No thread: the system is set up inline before the final level (the same map).
+    }
   }
   struct Joiner {
     std::thread& t;
@@ -167,10 +172,8 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const SphereParamOptions&
         return progress("pm", fraction);
       });
   SphereParamResult r = parametrize_with(mesh, pmr.pm, options, progress, [&] {
-    if (worker.joinable()) {
-      worker.join();
-      return std::move(ahead);
-    }
+    if (worker.joinable()) worker.join();
+    if (ahead) return std::move(ahead);
     return final_system_ahead(mesh, options)
                ? detail::prepare_newton_system(mesh.faces, mesh.n_vertices(), {})
                : detail::PreparedNewtonSystemPtr{};
