@@ -1,9 +1,11 @@
 #include "globe/metrics/triangle_bvh.h"
 
+#include <sys/mman.h>
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -15,6 +17,18 @@ namespace {
 constexpr std::int32_t kLeafSize = 4;
 // Ranges at least this large build their two halves in parallel.
 constexpr std::int32_t kParallelBuild = 8192;
+
+// Reserves n elements for v and asks for transparent huge pages on the 2 MiB-aligned part of that
+// memory before anything touches it: page faults are expensive on virtual machines, and these
+// arrays are written once in full (the remesh's tree: ~25 MB, ~6000 faults of 4 KiB).
+template <class T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
+  const auto lo = (reinterpret_cast<std::uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
+  const auto hi = (reinterpret_cast<std::uintptr_t>(v.data() + n)) & ~(kHuge - 1);
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+}
 
 // Nodes of the subtree over m ≥ 1 triangles (median splits: halves ⌊m/2⌋ and ⌈m/2⌉), so that each
 // subtree's place in the depth-first array is known before it is built.
@@ -130,6 +144,9 @@ TriangleBvh::TriangleBvh(std::span<const Vec3> positions, std::span<const Face> 
     throw_invalid_input("closest-point hierarchy: too many faces (" + std::to_string(order.size()) +
                         ")");
   const auto nt = static_cast<std::int32_t>(order.size());
+  reserve_huge(nodes_, static_cast<std::size_t>(subtree_nodes(nt)));
+  reserve_huge(tri_, order.size() * 9);
+  reserve_huge(box_, order.size() * 6);
   nodes_.resize(static_cast<std::size_t>(subtree_nodes(nt)));
   tri_.resize(order.size() * 9);
   box_.resize(order.size() * 6);
@@ -244,9 +261,11 @@ void TriangleBvh::build_grid(const TriangleBvhOptions& options) {
         for (std::int32_t x = lo[0]; x <= hi[0]; ++x)
           visit((static_cast<std::size_t>(z) * grid_n_[1] + y) * grid_n_[0] + x);
   };
+  reserve_huge(cell_start_, n_cells + 1);
   cell_start_.assign(n_cells + 1, 0);
   for (std::size_t s = 0; s < nt; ++s) for_cells(s, [&](std::size_t c) { ++cell_start_[c + 1]; });
   for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  reserve_huge(cell_slots_, static_cast<std::size_t>(cell_start_[n_cells]));
   cell_slots_.resize(static_cast<std::size_t>(cell_start_[n_cells]));
   std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t s = 0; s < nt; ++s)
