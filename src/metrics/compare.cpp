@@ -5,12 +5,14 @@
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <optional>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "globe/core/error.h"
@@ -84,83 +86,30 @@ class DistancePass {
   std::size_t n_blocks() const { return block_begin_.size() - 1; }
 
   void run_block(std::size_t b) {
-    // Faces with at least this many samples gather candidate triangles once for all of them,
-    // unless more than kSharedPerSample · count + kSharedBase triangles come near the face.
-    constexpr std::int64_t kMinSharedSamples = 3;
-    constexpr std::size_t kSharedPerSample = 16, kSharedBase = 64;
     const Mesh& x = x_;
-    const TriangleBvh* tree = &tree_;
-    const CompareOptions& options = options_;
     double sq = 0.0, sum = 0.0, mx = 0.0;
     Index hint = -1;
-    std::vector<std::pair<double, Index>> near;  // (box distance to the face centre, slot)
     for (Index f = block_begin_[b]; f < block_begin_[b + 1]; ++f) {
       const std::int64_t count = first_[f + 1] - first_[f];
       if (count <= 0) continue;
       const Face& t = x.faces[f];
       const Vec3& a = x.positions[t[0]];
       const Vec3 e1 = x.positions[t[1]] - a, e2 = x.positions[t[2]] - a;
-      SplitMix rng{options.seed * 0xD1B54A32D192ED03ull ^
+      SplitMix rng{options_.seed * 0xD1B54A32D192ED03ull ^
                    (static_cast<std::uint64_t>(f) + 1) * 0x9E3779B97F4A7C15ull};
-      auto next_sample = [&] {
+      for (std::int64_t k = 0; k < count; ++k) {
         double r1 = rng.uniform(), r2 = rng.uniform();
         if (r1 + r2 > 1.0) {  // fold the unit square onto the triangle: area-uniform
           r1 = 1.0 - r1;
           r2 = 1.0 - r2;
         }
-        return Vec3(a + r1 * e1 + r2 * e2);
-      };
-      auto add = [&](double d2) {
-        const double d = std::sqrt(d2);
-        sq += d2;
+        // The previous sample's closest triangle is a good hint: it bounds the search radius.
+        const ClosestPoint cp = tree_.closest_point(a + r1 * e1 + r2 * e2, hint);
+        hint = cp.slot;
+        const double d = std::sqrt(cp.squared_distance);
+        sq += cp.squared_distance;
         sum += d;
         mx = std::max(mx, d);
-      };
-      // Candidates shared by the face's samples. Let T_c be the triangle closest to the centre c.
-      // The distance to T_c (a convex set) is a convex function, so over the face it is at most
-      // U = max over the three corners; hence d(s, Y) ≤ U for every sample s, and the triangle T
-      // closest to s has b(c, T) ≤ d(c, T) ≤ d(s, T) + |s − c| ≤ U + R (R: the face's radius
-      // around c; b: distance to T's bounding box, also 1-Lipschitz). Scanning those in order of
-      // b(c, T) stops at the first T with b(c, T) − |s − c| ≥ the best
-      // distance so far. Faces that are large against Y's triangles (too many candidates) query
-      // the hierarchy per sample instead.
-      near.clear();
-      bool shared = false;
-      Vec3 c = Vec3::Zero();
-      if (options.shared_candidates && count >= kMinSharedSamples) {
-        c = a + (e1 + e2) / 3.0;
-        const double radius = std::max({(a - c).norm(), (a + e1 - c).norm(), (a + e2 - c).norm()});
-        const ClosestPoint cc = tree->closest_point(c, hint);
-        hint = cc.slot;
-        const double u2 = std::max({tree->squared_distance_to(cc.slot, a),
-                                    tree->squared_distance_to(cc.slot, a + e1),
-                                    tree->squared_distance_to(cc.slot, a + e2)});
-        const double reach = (std::sqrt(u2) + radius) * (1.0 + 1e-9);
-        shared = tree->candidates_within(c, reach, kSharedPerSample * count + kSharedBase, near);
-        shared = shared && !near.empty();
-        if (shared) std::sort(near.begin(), near.end());
-      }
-      for (std::int64_t k = 0; k < count; ++k) {
-        const Vec3 s = next_sample();
-        if (!shared) {
-          // The previous sample's closest triangle is a good hint: it bounds the search radius.
-          const ClosestPoint cp = tree->closest_point(s, hint);
-          hint = cp.slot;
-          add(cp.squared_distance);
-          continue;
-        }
-        const double rs = (s - c).norm();
-        double best2 = std::numeric_limits<double>::infinity(), best = best2;
-        for (const auto& [dc, slot] : near) {
-          // Lower bound d(s, T) ≥ b(s, T) ≥ b(c, T) − |s − c|, shrunk by a rounding margin.
-          if ((dc - rs) * (1.0 - 1e-12) > best) break;
-          const double d2 = tree->squared_distance_to(slot, s, best2);
-          if (d2 < best2) {
-            best2 = d2;
-            best = std::sqrt(d2);
-          }
-        }
-        add(best2);
       }
     }
     block_sq_[b] = sq;
@@ -192,24 +141,27 @@ class DistancePass {
   std::vector<double> block_sq_, block_sum_, block_max_;
 };
 
-// Runs every block of `passes` (in one parallel loop, so the two directions of compare_meshes
-// overlap instead of each ending on a serial tail) in a few rounds, so that progress is reported
-// (and cancellation honoured) from this thread only.
+// Runs every block of `passes` in one parallel loop (so the two directions of compare_meshes
+// overlap instead of each ending on a serial tail, and no barrier waits for a slow block).
+// Progress is reported, and cancellation honoured, only from the calling thread: whenever it
+// finishes a block, with the fraction of blocks done by all threads.
 void run_passes(std::span<DistancePass* const> passes, const Progress& progress) {
   std::vector<std::pair<DistancePass*, std::size_t>> jobs;
   for (DistancePass* p : passes)
     for (std::size_t b = 0; b < p->n_blocks(); ++b) jobs.emplace_back(p, b);
-  constexpr std::size_t kRounds = 20;
-  const std::size_t n = jobs.size();
-  for (std::size_t r = 0; r < kRounds; ++r) {
-    const std::size_t lo = n * r / kRounds, hi = n * (r + 1) / kRounds;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(lo, hi, 1),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t k = range.begin(); k != range.end(); ++k)
-                          jobs[k].first->run_block(jobs[k].second);
-                      });
-    report_progress(progress, "surface distance", static_cast<double>(r + 1) / kRounds);
-  }
+  const double n = static_cast<double>(jobs.size());
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<std::size_t> done{0};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size(), 1),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                        jobs[k].first->run_block(jobs[k].second);
+                        const std::size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
+                        if (progress && std::this_thread::get_id() == caller)
+                          report_progress(progress, "surface distance", static_cast<double>(d) / n);
+                      }
+                    });
+  report_progress(progress, "surface distance", 1.0);
 }
 
 SurfaceDistance distance_to_tree(const Mesh& x, const TriangleBvh& tree_y,
@@ -230,33 +182,13 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
   return distance_to_tree(x, target_tree(y), options, progress);
 }
 
-CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions& options,
-                             const Progress& progress) {
-  Stopwatch watch;
-  check_options(options);
-  check_faces(a, "mesh");
-  check_faces(b, "mesh");
-  // Both hierarchies at once (each build is sequential); the distances are parallel inside.
-  std::optional<TriangleBvh> tree_a, tree_b;
-  std::exception_ptr error_a, error_b;  // rethrown in a fixed order: same message every run
-  tbb::parallel_invoke(
-      [&] {
-        try {
-          tree_b.emplace(target_tree(b));
-        } catch (...) {
-          error_b = std::current_exception();
-        }
-      },
-      [&] {
-        try {
-          tree_a.emplace(target_tree(a));
-        } catch (...) {
-          error_a = std::current_exception();
-        }
-      });
-  if (error_b) std::rethrow_exception(error_b);
-  if (error_a) std::rethrow_exception(error_a);
-  DistancePass pass_ab(a, *tree_b, options), pass_ba(b, *tree_a, options);
+namespace {
+
+// Both passes against prebuilt trees (tree_a over a's faces, tree_b over b's).
+CompareResult compare_with_trees(const Mesh& a, const TriangleBvh& tree_a, const Mesh& b,
+                                 const TriangleBvh& tree_b, const CompareOptions& options,
+                                 const Progress& progress, const Stopwatch& watch) {
+  DistancePass pass_ab(a, tree_b, options), pass_ba(b, tree_a, options);
   DistancePass* passes[] = {&pass_ab, &pass_ba};
   run_passes(passes, progress ? Progress([&progress](std::string_view, double fraction) {
                return progress("compare", fraction);
@@ -278,6 +210,47 @@ CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions&
   r.samples = options.samples;
   r.seconds = watch.seconds();
   return r;
+}
+
+}  // namespace
+
+CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions& options,
+                             const Progress& progress) {
+  Stopwatch watch;
+  check_options(options);
+  check_faces(a, "mesh");
+  check_faces(b, "mesh");
+  // Both hierarchies at once; the distances are parallel inside.
+  std::optional<TriangleBvh> tree_a, tree_b;
+  std::exception_ptr error_a, error_b;  // rethrown in a fixed order: same message every run
+  tbb::parallel_invoke(
+      [&] {
+        try {
+          tree_b.emplace(target_tree(b));
+        } catch (...) {
+          error_b = std::current_exception();
+        }
+      },
+      [&] {
+        try {
+          tree_a.emplace(target_tree(a));
+        } catch (...) {
+          error_a = std::current_exception();
+        }
+      });
+  if (error_b) std::rethrow_exception(error_b);
+  if (error_a) std::rethrow_exception(error_a);
+  return compare_with_trees(a, *tree_a, b, *tree_b, options, progress, watch);
+}
+
+CompareResult compare_meshes(const Mesh& a, const TriangleBvh& tree_a, const Mesh& b,
+                             const CompareOptions& options, const Progress& progress) {
+  Stopwatch watch;
+  check_options(options);
+  check_faces(a, "mesh");
+  check_faces(b, "mesh");
+  const TriangleBvh tree_b = target_tree(b);
+  return compare_with_trees(a, tree_a, b, tree_b, options, progress, watch);
 }
 
 }  // namespace globe

@@ -11,6 +11,7 @@
 
 #include "globe/core/progress.h"
 #include "globe/mesh/mesh.h"
+#include "globe/metrics/triangle_bvh.h"
 
 namespace globe {
 
@@ -21,10 +22,6 @@ struct CompareOptions {
   std::int64_t samples = 1'000'000;
   /// Seed of the per-face random streams (same seed → same samples and same numbers).
   std::uint64_t seed = 1;
-  /// Faces of X with ≥ 3 samples gather the triangles of Y near them once and scan only those
-  /// for each sample (same distances, ~12 % faster on the bunny); false queries the hierarchy
-  /// for every sample (kept to test that both give the same numbers).
-  bool shared_candidates = true;
 };
 
 /// One-sided distance statistics from the samples of X to the surface Y.
@@ -60,5 +57,10 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
 /// against B (e.g. the remesh). Throws like surface_distance.
 CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions& options = {},
                              const Progress& progress = {});
+
+/// The same with A's closest-point tree built beforehand (`TriangleBvh(a.positions, a.faces)`,
+/// e.g. while other work ran): identical results. Throws like compare_meshes.
+CompareResult compare_meshes(const Mesh& a, const TriangleBvh& tree_a, const Mesh& b,
+                             const CompareOptions& options = {}, const Progress& progress = {});
 
 }  // namespace globe
