@@ -82,8 +82,8 @@ std::vector<Face> triangulate_quads(const DomainGrid& grid,
 }
 
 std::vector<GridCell> grid_cells(const DomainGrid& grid) {
-  const bool wraps = grid.type == DomainType::Tetrahedron;
-  const int cells_x = wraps ? grid.width : grid.width - 1, cells_y = grid.height - 1;
+  const bool wraps = grid_columns_wrap(grid);
+  const int cells_x = grid_cells_per_row(grid), cells_y = grid.height - 1;
   const int n = grid.n;
   std::vector<GridCell> cells;
   cells.reserve(static_cast<std::size_t>(grid.charts) * cells_x * cells_y);

@@ -51,7 +51,7 @@ std::vector<LodLevel> geometry_image_lod(const DomainGrid& grid, std::span<const
       const std::vector<GridCell> cells = grid_cells(level.grid);
       centers.assign(cells.size(), Vec3::Zero());
       center_valid.assign(cells.size(), 0);
-      const bool wraps = grid.type == DomainType::Tetrahedron;
+      const bool wraps = grid_columns_wrap(grid);
       for (std::size_t k = 0; k < cells.size(); ++k) {
         const GridCell& cell = cells[k];
         if (!cell.inside_face) continue;

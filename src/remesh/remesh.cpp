@@ -109,11 +109,14 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
                         " vertices; it must be the parametrization of this mesh");
   if (prepared.domain &&
       (prepared.domain->domain != options.domain || prepared.domain->n != options.n ||
+       prepared.domain->map.kind() != options.map.kind ||
        (options.split == CellSplit::CenterSample && prepared.domain->cells.empty())))
     throw_invalid_input(
         "remesh: the prepared domain is not prepare_remesh_domain of these options (domain " +
-        domain_name(prepared.domain->domain) + " n " + std::to_string(prepared.domain->n) + " vs " +
-        domain_name(options.domain) + " n " + std::to_string(options.n) + ")");
+        domain_name(prepared.domain->domain) + " n " + std::to_string(prepared.domain->n) +
+        " map " + domain_map_kind_name(prepared.domain->map.kind()) + " vs " +
+        domain_name(options.domain) + " n " + std::to_string(options.n) + " map " +
+        domain_map_kind_name(options.map.kind) + ")");
   Stopwatch total, watch;
   RemeshResult r;
   report_progress(progress, "domain", 0.0);
@@ -151,8 +154,8 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
   // order: deterministic.
   if (options.open_hole_cells && !mesh.hole_faces.empty()) {
     const DomainGrid& g = r.grid;
-    const bool wraps = g.type == DomainType::Tetrahedron;
-    const int cells_x = wraps ? g.width : g.width - 1, cells_y = g.height - 1;
+    const bool wraps = grid_columns_wrap(g);
+    const int cells_x = grid_cells_per_row(g), cells_y = g.height - 1;
     std::vector<std::uint8_t> bad(static_cast<std::size_t>(g.n_unique()), 0);
     // Hole area per cell, keyed by the cell's first corner sample (unique per cell).
     std::vector<double> cell_hole_area(static_cast<std::size_t>(g.n_samples()), 0.0);
@@ -371,7 +374,7 @@ void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& re
   if (result.split == CellSplit::CenterSample) {
     // The centre rule used samples that are not in the image: keep its choice per cell.
     const DomainGrid& g = result.grid;
-    const int cells_x = g.type == DomainType::Tetrahedron ? g.width : g.width - 1;
+    const int cells_x = grid_cells_per_row(g);
     const std::vector<std::uint8_t>& d = result.remesh.cell_diagonal_02;
     const std::vector<float> flat(d.begin(), d.end());
     std::vector<std::int64_t> shape{g.height - 1, cells_x};

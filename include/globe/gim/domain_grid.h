@@ -57,6 +57,16 @@ void append_split_quad(std::vector<Face>& faces, const Quad& q, bool diagonal_02
 std::vector<Face> triangulate_quads(const DomainGrid& grid,
                                     const std::function<bool(Index quad)>& use_diagonal_02 = {});
 
+/// Whether the grid's columns wrap around: the tetrahedron's unfolding, where column width − 1's
+/// right neighbour is column 0 (so it has width, not width − 1, cells per row).
+inline bool grid_columns_wrap(const DomainGrid& grid) {
+  return grid.type == DomainType::Tetrahedron;
+}
+/// Cells per row of each chart: width if the columns wrap, else width − 1 (rows: height − 1).
+inline int grid_cells_per_row(const DomainGrid& grid) {
+  return grid_columns_wrap(grid) ? grid.width : grid.width - 1;
+}
+
 /// One cell of the image grid: the quad of samples (i,j), (i+1,j), (i+1,j+1), (i,j+1) (tetra:
 /// i+1 wraps to 0).
 struct GridCell {

@@ -207,7 +207,7 @@ struct RemeshResult {
 
 /// Work done before remesh_geometry_image (every member optional).
 struct RemeshPrepared {
-  /// prepare_remesh_domain(options) for the same options (checked: domain and n).
+  /// prepare_remesh_domain(options) for the same options (checked: domain, n, map kind, split).
   const RemeshDomain* domain = nullptr;
   /// accuracy_reference(mesh) of the mesh being remeshed; used when options.metrics.
   const AccuracyReference* accuracy = nullptr;
