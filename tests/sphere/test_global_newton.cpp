@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../../src/sphere/detail/global_newton.h"
+#include "bent_ellipsoid.h"
 #include "globe/mesh/shapes.h"
 #include "globe/sphere/stretch.h"
 
@@ -47,8 +48,7 @@ NewtonRun run(const Mesh& m, const detail::GlobalNewtonOptions& o,
 }
 
 TEST(GlobalNewton, OrderingsAndProjectionsReachTheSameMinimum) {
-  Mesh m = shapes::icosphere(4);  // 2562 vertices
-  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y() + 0.3 * p.x() * p.x(), 0.7 * p.z());
+  const Mesh m = test::bent_ellipsoid(4);  // 2562 vertices
   detail::GlobalNewtonOptions base;
   base.max_iterations = 30;
   base.relative_tolerance = 1e-7;
@@ -79,8 +79,7 @@ TEST(GlobalNewton, OrderingsAndProjectionsReachTheSameMinimum) {
 // (exact_hessian_below: the unprojected assembled Hessian + ‖g‖·I, central mixed differences)
 // converges quadratically on a smooth problem and reaches at least as low an energy.
 TEST(GlobalNewton, ExactEndPhaseConvergesInFewerSteps) {
-  Mesh m = shapes::icosphere(3);  // 642 vertices
-  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y() + 0.3 * p.x() * p.x(), 0.7 * p.z());
+  const Mesh m = test::bent_ellipsoid(3);  // 642 vertices
   detail::GlobalNewtonOptions projected;
   projected.max_iterations = 200;
   projected.relative_tolerance = 1e-13;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "bent_ellipsoid.h"
 #include "globe/core/error.h"
 #include "globe/mesh/io.h"
 #include "globe/mesh/shapes.h"
@@ -107,8 +108,7 @@ TEST(Parametrize, LevelsAboveNewtonCapRelaxVertices) {
 // rotated into the metric's tangent plane this gave the cow 0.23 instead of 0.43. A metric that
 // doubles the tangent plane scales the energy's plain part by 2 and gives a similar map too.
 TEST(Parametrize, TangentIdentityMetricMatchesPlain) {
-  Mesh m = shapes::icosphere(4);
-  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y() + 0.3 * p.x() * p.x(), 0.7 * p.z());
+  const Mesh m = test::bent_ellipsoid(4);
   const SphereParamResult plain = parametrize_sphere(m, {.effort = 0});
   SphereParamOptions o{.effort = 0};
   o.sphere_metric = [](const Vec3& s) -> Mat3 { return Mat3::Identity() - s * s.transpose(); };
@@ -128,8 +128,8 @@ TEST(Parametrize, CowTangentIdentityMetricMatchesPlain) {
 }
 
 TEST(Parametrize, DeterministicAcrossThreadCounts) {
-  Mesh m = shapes::icosphere(4);  // 5120 faces: large enough for the parallel face loops
-  for (Vec3& p : m.positions) p = Vec3(2.0 * p.x(), p.y() + 0.3 * p.x() * p.x(), p.z());
+  // 5120 faces: large enough for the parallel face loops.
+  const Mesh m = test::bent_ellipsoid(4, 1.0);
   const SphereParamResult a = parametrize_sphere(m, {.effort = 0, .threads = 1});
   const SphereParamResult b = parametrize_sphere(m, {.effort = 0, .threads = 2});
   ASSERT_EQ(a.sphere_points.size(), b.sphere_points.size());
