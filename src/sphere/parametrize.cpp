@@ -100,6 +100,15 @@ bool final_system_ahead(const Mesh& mesh, const SphereParamOptions& options) {
   return true;
 }
 
+// The final level's system set up now, on the calling thread (null if final_system_ahead says
+// the final level sets up its own).
+detail::PreparedNewtonSystemPtr final_system_now(const Mesh& mesh,
+                                                 const SphereParamOptions& options) {
+  return final_system_ahead(mesh, options)
+             ? detail::prepare_newton_system(mesh.faces, mesh.n_vertices(), {})
+             : detail::PreparedNewtonSystemPtr{};
+}
+
 SphereParamResult parametrize_with(
     const Mesh& mesh, const ProgressiveMesh& pm, const SphereParamOptions& options,
     const Progress& progress, const std::function<detail::PreparedNewtonSystemPtr()>& final_system);
@@ -174,9 +183,7 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const SphereParamOptions&
   SphereParamResult r = parametrize_with(mesh, pmr.pm, options, progress, [&] {
     if (worker.joinable()) worker.join();
     if (ahead) return std::move(ahead);
-    return final_system_ahead(mesh, options)
-               ? detail::prepare_newton_system(mesh.faces, mesh.n_vertices(), {})
-               : detail::PreparedNewtonSystemPtr{};
+    return final_system_now(mesh, options);
   });
   r.seconds_pm = pmr.seconds > 0.0 ? pmr.seconds : watch.seconds() - r.seconds_param;
   r.seconds_total = watch.seconds();
@@ -185,11 +192,8 @@ SphereParamResult parametrize_sphere(const Mesh& mesh, const SphereParamOptions&
 
 SphereParamResult parametrize_sphere(const Mesh& mesh, const ProgressiveMesh& pm,
                                      const SphereParamOptions& options, const Progress& progress) {
-  return parametrize_with(mesh, pm, options, progress, [&] {
-    return final_system_ahead(mesh, options)
-               ? detail::prepare_newton_system(mesh.faces, mesh.n_vertices(), {})
-               : detail::PreparedNewtonSystemPtr{};
-  });
+  return parametrize_with(mesh, pm, options, progress,
+                          [&] { return final_system_now(mesh, options); });
 }
 
 namespace {
