@@ -243,6 +243,11 @@ CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions&
   return compare_with_trees(a, *tree_a, b, *tree_b, options, progress, watch);
 }
 
+TriangleBvh compare_tree(const Mesh& mesh) {
+  check_faces(mesh, "mesh");
+  return target_tree(mesh);
+}
+
 CompareResult compare_meshes(const Mesh& a, const TriangleBvh& tree_a, const Mesh& b,
                              const CompareOptions& options, const Progress& progress) {
   Stopwatch watch;

@@ -57,39 +57,31 @@ RemeshDomain prepare_remesh_domain(const RemeshOptions& options) {
   return d;
 }
 
-AccuracyReference accuracy_reference(const Mesh& mesh) {
-  // The original surface is the input without the faces that close its holes.
+namespace {
+
+// The original surface: the input without the faces that close its holes.
+Mesh real_surface(const Mesh& mesh) {
   Mesh surface;
   surface.positions = mesh.positions;
   surface.name = mesh.name;
   surface.faces.reserve(mesh.faces.size());
   for (Index f = 0; f < mesh.n_faces(); ++f)
     if (!mesh.is_hole_face(f)) surface.faces.push_back(mesh.faces[f]);
-  const Index nv = surface.n_vertices();
-  for (std::size_t f = 0; f < surface.faces.size(); ++f)
-    for (Index v : surface.faces[f])
-      if (v < 0 || v >= nv)
-        throw_invalid_input("mesh '" + mesh.name + "': face " + std::to_string(f) +
-                            " has vertex index " + std::to_string(v) + " outside [0, " +
-                            std::to_string(nv) + ")");
-  try {
-    TriangleBvh tree(surface.positions, surface.faces);
-    return {std::move(surface), std::move(tree)};
-  } catch (const Error&) {  // indices were checked: the only failure left is "no positive area"
-    throw_invalid_input("compare: mesh '" + mesh.name + "' has no face of positive area");
-  }
+  return surface;
+}
+
+}  // namespace
+
+AccuracyReference accuracy_reference(const Mesh& mesh) {
+  Mesh surface = real_surface(mesh);
+  TriangleBvh tree = compare_tree(surface);
+  return {std::move(surface), std::move(tree)};
 }
 
 CompareResult remesh_accuracy(const Mesh& mesh, const RemeshResult& result,
                               const CompareOptions& options, const Progress& progress) {
   if (mesh.hole_faces.empty()) return compare_meshes(mesh, result.remesh.mesh, options, progress);
-  // The original surface is the input without the faces that close its holes.
-  Mesh original;
-  original.positions = mesh.positions;
-  original.name = mesh.name;
-  for (Index f = 0; f < mesh.n_faces(); ++f)
-    if (!mesh.is_hole_face(f)) original.faces.push_back(mesh.faces[f]);
-  return compare_meshes(original, result.remesh.mesh, options, progress);
+  return compare_meshes(real_surface(mesh), result.remesh.mesh, options, progress);
 }
 
 CompareResult remesh_accuracy(const AccuracyReference& reference, const RemeshResult& result,

@@ -58,8 +58,13 @@ SurfaceDistance surface_distance(const Mesh& x, const Mesh& y, const CompareOpti
 CompareResult compare_meshes(const Mesh& a, const Mesh& b, const CompareOptions& options = {},
                              const Progress& progress = {});
 
-/// The same with A's closest-point tree built beforehand (`TriangleBvh(a.positions, a.faces)`,
-/// e.g. while other work ran): identical results. Throws like compare_meshes.
+/// The closest-point tree compare_meshes builds over `mesh`, for building it ahead of time.
+/// Throws globe::Error(InvalidInput) with compare's messages: a face index out of range, or no
+/// face of positive area.
+TriangleBvh compare_tree(const Mesh& mesh);
+
+/// The same with A's closest-point tree built beforehand (compare_tree(a), e.g. while other work
+/// ran): identical results. Throws like compare_meshes.
 CompareResult compare_meshes(const Mesh& a, const TriangleBvh& tree_a, const Mesh& b,
                              const CompareOptions& options = {}, const Progress& progress = {});
 
