@@ -1,6 +1,5 @@
 #include "globe/metrics/triangle_bvh.h"
 
-#include <sys/mman.h>
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <string>
 
 #include "globe/core/error.h"
+#include "globe/core/huge_pages.h"
 
 namespace globe {
 namespace {
@@ -24,10 +24,7 @@ constexpr std::int32_t kParallelBuild = 8192;
 template <class T>
 void reserve_huge(std::vector<T>& v, std::size_t n) {
   v.reserve(n);
-  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
-  const auto lo = (reinterpret_cast<std::uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
-  const auto hi = (reinterpret_cast<std::uintptr_t>(v.data() + n)) & ~(kHuge - 1);
-  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+  advise_huge_pages(v.data(), n * sizeof(T));
 }
 
 // Nodes of the subtree over m ≥ 1 triangles (median splits: halves ⌊m/2⌋ and ⌈m/2⌉), so that each

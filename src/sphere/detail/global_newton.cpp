@@ -1,6 +1,5 @@
 #include "sphere/detail/global_newton.h"
 
-#include <sys/mman.h>
 #include <Eigen/CholmodSupport>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -9,6 +8,7 @@
 #include <limits>
 #include <memory>
 
+#include "globe/core/huge_pages.h"
 #include "globe/core/timer.h"
 #include "sphere/detail/parallel.h"
 #include "sphere/detail/stretch_plan.h"
@@ -61,10 +61,7 @@ void huge_page_factor(cholmod_factor* L, cholmod_common& cc) {
   if (!L || !L->is_super || L->xtype != CHOLMOD_PATTERN || L->xsize * sizeof(double) < 8 * kHuge)
     return;
   if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, L, &cc) || !L->x) return;
-  const auto begin = reinterpret_cast<std::uintptr_t>(L->x);
-  const std::uintptr_t end = begin + L->xsize * sizeof(double);
-  const std::uintptr_t lo = (begin + kHuge - 1) & ~(kHuge - 1), hi = end & ~(kHuge - 1);
-  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+  advise_huge_pages(L->x, L->xsize * sizeof(double));
 }
 
 class ScopedSerialBlas {
