@@ -162,6 +162,72 @@ void integrate_piece(const PieceVertex& v0, const PieceVertex& v1, const PieceVe
   integrate_piece(m01, m12, m20, n, m, o, metric, level + 1, forced_depth, deepest, acc);
 }
 
+// The 6-point degree-4 rule on a triangle (Dunavant 1985): barycentric points, weights summing
+// to 1. Exact for the Exact integrand's polynomial (|p|² times a quadratic in p).
+constexpr double kRuleA = 0.445948490915965, kRuleB = 0.091576213509771;
+constexpr double kRuleWeightA = 0.223381589678011, kRuleWeightB = 0.109951743655322;
+constexpr double kRule[6][4] = {
+    {1.0 - 2.0 * kRuleA, kRuleA, kRuleA, kRuleWeightA},
+    {kRuleA, 1.0 - 2.0 * kRuleA, kRuleA, kRuleWeightA},
+    {kRuleA, kRuleA, 1.0 - 2.0 * kRuleA, kRuleWeightA},
+    {1.0 - 2.0 * kRuleB, kRuleB, kRuleB, kRuleWeightB},
+    {kRuleB, 1.0 - 2.0 * kRuleB, kRuleB, kRuleWeightB},
+    {kRuleB, kRuleB, 1.0 - 2.0 * kRuleB, kRuleWeightB},
+};
+
+// StretchIntegration::Exact for SphereToSurface without a metric. The gnomonic map sends the
+// point p of the planar triangle through a, b, c to p/|p| on the sphere and affinely (A) to the
+// mesh triangle. With d the plane's distance from the centre, f = d·n its foot and q = p − f,
+// the projection's Jacobian has singular values 1/|p| (across q) and d/|p|² (along q), so
+// ‖J_{S→M}‖² = |p|²‖A‖² + |p|²|Aq|²/d² and det J_{S→M} = det A · |p|³/d.
+FaceStretch exact_face_stretch(const MeshTriangle& m, const Vec3& a, const Vec3& b, const Vec3& c,
+                               const StretchOptions& o) {
+  FaceStretch r;
+  r.mesh_area = m.area;
+  const Vec3 e01 = b - a, e02 = c - a, e12 = c - b;
+  const Vec3 normal = e01.cross(e02);
+  const double four_as2 = normal.squaredNorm();
+  const double as = 0.5 * std::sqrt(four_as2);
+  const double d = std::abs(a.dot(normal)) / (2.0 * as);  // |det[a, b, c]| / |normal|
+  r.sphere_area = as;
+  if (!(as > 0.0) || !(m.area > 0.0) || !(d > 0.0)) {
+    r.energy = r.energy_plain = r.linf = kInf;
+    return r;
+  }
+  // ‖A‖² by the cotangent formula, det A = A_M / A_P.
+  const double a2 = (e01.dot(e02) * m.l12 - e12.dot(e01) * m.l20 + e02.dot(e12) * m.l01) /
+                    four_as2;
+  const double det_a = m.area / as;
+  // The foot's barycentric coordinates: f = d·n lies in the plane, and the sub-triangle areas
+  // (b − f) × (c − f) · n reduce to (b × c) · n because f ∥ n.
+  const Vec3 foot(b.cross(c).dot(normal) / four_as2, c.cross(a).dot(normal) / four_as2,
+                  a.cross(b).dot(normal) / four_as2);
+  const double inv_d2 = 1.0 / (d * d);
+  const double half_p = 0.5 * o.regularizer_power;
+  double plain = 0.0, reg = 0.0, smax2 = 0.0;
+  for (const auto& k : kRule) {
+    const Vec3 p = k[0] * a + k[1] * b + k[2] * c;
+    const double p2 = p.squaredNorm();
+    const Vec3 dq(k[0] - foot[0], k[1] - foot[1], k[2] - foot[2]);
+    const double aq2 = squared_length(dq, m);
+    const double t = p2 * (a2 + aq2 * inv_d2);  // σ1² + σ2²
+    plain += k[3] * t;
+    const double det2 = det_a * det_a * p2 * p2 * p2 * inv_d2;  // (σ1 σ2)²
+    const double disc = std::sqrt(std::max(t * t - 4.0 * det2, 0.0));
+    smax2 = std::max(smax2, 0.5 * (t + disc));
+    if (o.regularizer_epsilon > 0.0) {
+      const double inv_smin2 = (t + disc) / (2.0 * det2);  // Γ² = 1/σ2²
+      reg += k[3] * (half_p == 3.0 ? inv_smin2 * inv_smin2 * inv_smin2
+                                   : std::pow(inv_smin2, half_p));
+    }
+  }
+  r.energy_plain = 0.5 * m.area * plain;
+  r.energy = r.energy_plain + 0.5 * o.regularizer_epsilon * m.area * reg;
+  r.linf = std::sqrt(smax2);
+  if (!std::isfinite(r.energy)) r.energy = r.energy_plain = kInf;
+  return r;
+}
+
 }  // namespace
 
 namespace {
@@ -170,6 +236,12 @@ FaceStretch face_stretch_impl(const MeshTriangle& m, const Vec3& a, const Vec3& 
                               const StretchOptions& options, const FaceMetric* metric,
                               const detail::FaceStretchPlan* plan_in,
                               detail::FaceStretchPlan* plan_out) {
+  if (options.integration == StretchIntegration::Exact && !metric &&
+      options.direction == StretchDirection::SphereToSurface) {
+    // No discrete choices to plan: the closed form is smooth in the corners.
+    if (plan_out) *plan_out = detail::FaceStretchPlan{0, false, {0, 0}, false};
+    return exact_face_stretch(m, a, b, c, options);
+  }
   const Vec3 n = (b - a).cross(c - a);
   PieceVertex v[3] = {
       {a, Vec3(1, 0, 0), n.dot(a)}, {b, Vec3(0, 1, 0), n.dot(b)}, {c, Vec3(0, 0, 1), n.dot(c)}};

@@ -97,6 +97,7 @@ TEST(Stretch, CoarseFaceIntegrationConverges) {
   const Vec3 a(1, 0, 0), b(0, 1, 0), c(0, 0, 1);
   const double s = std::sqrt(kFourPi / 8.0 / (std::sqrt(3.0) / 2.0));
   StretchOptions o;
+  o.integration = StretchIntegration::PaperPieces;
   o.regularizer_epsilon = 0.0;
   double prev = 0.0, diff = 1e300;
   for (double h : {0.8, 0.4, 0.2, 0.1, 0.05}) {
@@ -113,16 +114,94 @@ TEST(Stretch, CoarseFaceIntegrationConverges) {
 }
 
 TEST(Stretch, ThinCapHasLargeStretch) {
-  // A cap: C close to the arc AB. The split makes its stretch blow up as it degenerates.
+  // A cap: C close to the arc AB. The exact integral (the plane through the corners approaches
+  // the centre) and the paper's split (the cap becomes two needles) both blow up as it
+  // degenerates, as the analytic stretch does.
   const Vec3 a = Vec3(1, -0.1, 0).normalized(), b = Vec3(1, 0.1, 0).normalized();
   const Vec3 p0(0, 0, 0), p1(0.2, 0, 0), p2(0.1, 0.17, 0);
-  double prev = 0.0;
-  for (double z : {0.05, 0.01, 0.002}) {
-    const Vec3 c = Vec3(1, 0, z).normalized();
-    const double e = face_stretch(p0, p1, p2, a, b, c).energy;
-    EXPECT_GT(e, 2.0 * prev);
-    prev = e;
+  for (auto integration : {StretchIntegration::Exact, StretchIntegration::PaperPieces}) {
+    StretchOptions o;
+    o.integration = integration;
+    double prev = 0.0;
+    for (double z : {0.05, 0.01, 0.002}) {
+      const Vec3 c = Vec3(1, 0, z).normalized();
+      const double e = face_stretch(p0, p1, p2, a, b, c, o).energy;
+      EXPECT_GT(e, 2.0 * prev) << static_cast<int>(integration) << " z " << z;
+      prev = e;
+    }
   }
+}
+
+// A small to large positive spherical triangle near the random unit vector a.
+bool random_face(std::mt19937_64& rng, double size, Vec3 p[3], Vec3 s[3]) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 3; ++i) p[i] = Vec3(u(rng), u(rng), u(rng));
+  s[0] = Vec3(u(rng), u(rng), u(rng)).normalized();
+  s[1] = (s[0] + size * Vec3(u(rng), u(rng), u(rng))).normalized();
+  s[2] = (s[0] + size * Vec3(u(rng), u(rng), u(rng))).normalized();
+  if (!is_positive_spherical_triangle(s[0], s[1], s[2])) std::swap(s[1], s[2]);
+  return is_positive_spherical_triangle(s[0], s[1], s[2], 1e-3);
+}
+
+// The closed form is the limit of the paper's integration as its pieces shrink: Richardson
+// extrapolation of two fine piece integrations (error O(chord²)) agrees with it to 1e-6, from
+// faces of 0.01 rad to faces of a whole radian, while the paper's default pieces nearly always
+// overestimate it.
+TEST(Stretch, ExactIntegralIsThePaperIntegrationsLimit) {
+  std::mt19937_64 rng(11);
+  int tested = 0, overestimated = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const double size = std::pow(10.0, -2.0 + 2.0 * (trial % 6) / 5.0);
+    Vec3 p[3], s[3];
+    if (!random_face(rng, size, p, s)) continue;
+    StretchOptions exact;
+    exact.regularizer_epsilon = 0.0;
+    StretchOptions pieces = exact;
+    pieces.integration = StretchIntegration::PaperPieces;
+    pieces.max_subdivision_levels = 12;
+    auto plain = [&](const StretchOptions& o) {
+      return face_stretch(p[0], p[1], p[2], s[0], s[1], s[2], o).energy_plain;
+    };
+    const double e = plain(exact);
+    ASSERT_TRUE(std::isfinite(e) && e > 0.0);
+    const double coarse = plain(pieces);
+    pieces.max_piece_chord = 0.004 * size;
+    const double fine = plain(pieces);
+    pieces.max_piece_chord = 0.002 * size;
+    const double finer = plain(pieces);
+    EXPECT_NEAR((4.0 * finer - fine) / 3.0, e, 1e-6 * e) << "trial " << trial << " size " << size;
+    if (coarse > e) ++overestimated;
+    ++tested;
+  }
+  EXPECT_GT(tested, 40);
+  EXPECT_GE(overestimated, tested - 3);
+}
+
+// No discrete choice: along a path that moves a corner across the ties of the paper's rule
+// (which edge is longest, how deep to subdivide), the exact energy's largest second difference
+// shrinks like the step squared (smooth), the pieces' does not (it jumps).
+TEST(Stretch, ExactIntegralIsSmoothWhereThePiecesJump) {
+  const Vec3 p0(0, 0, 0), p1(1, 0, 0), p2(0.5, 0.8, 0);
+  const Vec3 a = Vec3(-0.1, 0, 1).normalized(), b = Vec3(0.1, 0, 1).normalized();
+  auto worst_second_difference = [&](const StretchOptions& o, double step) {
+    double worst = 0.0;
+    auto e = [&](double y) {
+      return face_stretch(p0, p1, p2, a, b, Vec3(0.02, y, 1).normalized(), o).energy;
+    };
+    for (double y = 0.1; y <= 0.3; y += step)
+      worst = std::max(worst, std::abs(e(y + step) - 2.0 * e(y) + e(y - step)));
+    return worst;
+  };
+  StretchOptions exact;
+  StretchOptions pieces;
+  pieces.integration = StretchIntegration::PaperPieces;
+  pieces.max_piece_chord = 0.15;
+  const double exact_ratio =
+      worst_second_difference(exact, 0.002) / worst_second_difference(exact, 0.0005);
+  const double pieces_ratio =
+      worst_second_difference(pieces, 0.002) / worst_second_difference(pieces, 0.0005);
+  EXPECT_GT(exact_ratio, 12.0);  // 16 for a smooth function
+  EXPECT_LT(pieces_ratio, 4.0);  // 1 for a jump
 }
 
 // The optimizer's fast paths: the precomputed mesh triangle agrees bit for bit with
@@ -132,6 +211,7 @@ TEST(Stretch, PlannedAndPrecomputedEvaluationsMatchFaceStretch) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   StretchOptions o;
+  o.integration = StretchIntegration::PaperPieces;
   o.max_piece_chord = 0.1;
   int unsubdivided = 0, subdivided = 0;
   for (int trial = 0; trial < 200; ++trial) {
@@ -174,6 +254,7 @@ TEST(Stretch, PlannedAndPrecomputedEvaluationsMatchFaceStretch) {
 // limit instead, so the planned energy has no jump along a path across that point.
 TEST(Stretch, ContinuousPlanHasNoJumpWhereTheSplitFootLeavesItsEdge) {
   StretchOptions o;
+  o.integration = StretchIntegration::PaperPieces;
   const Vec3 p0(0, 0, 0), p1(1, 0, 0), p2(0.5, 0.8, 0);
   const detail::MeshTriangleData m = detail::mesh_triangle(p0, p1, p2);
   const Vec3 a = Vec3(-0.1, 0, 1).normalized(), b = Vec3(0.1, 0, 1).normalized();

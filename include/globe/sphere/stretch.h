@@ -1,10 +1,13 @@
 // Spherical stretch metric (paper §3.3–§3.4, and the D→S direction of §4.2).
 // A spherical map assigns every vertex a unit vector; each mesh triangle maps to the spherical
 // triangle bounded by great-circle arcs, points inside related through the gnomonic map (§3.2).
-// Per face: split the spherical triangle by the perpendicular from its longest edge (caps become
-// needles, no "accordion effect"), subdivide 1-to-4 until pieces are nearly planar, and evaluate
-// each piece with the planar triangle through its vertices. Energies use the mesh scaled to A_M =
-// 4π.
+// Per face, by default (StretchIntegration::Exact, new, not in the paper): the S → M energy of the
+// gnomonic map integrated in closed form, the Jacobian of the central projection included; the
+// paper's numerical integration (PaperPieces) splits the spherical triangle by the perpendicular
+// from its longest edge (caps become needles, no "accordion effect"), subdivides 1-to-4 until
+// pieces are nearly planar, and evaluates each piece with the planar triangle through its
+// vertices, which underestimates every face's spherical area and so overestimates its stretch.
+// Energies use the mesh scaled to A_M = 4π.
 #pragma once
 
 #include <cstdint>
@@ -28,7 +31,26 @@ enum class StretchDirection {
   SurfaceToSphere,
 };
 
+/// How a face's stretch integral is evaluated (docs/sphere.md, "Stretch metric").
+enum class StretchIntegration {
+  /// The integral of the gnomonic map's S → M density in closed form: on the planar triangle
+  /// through the corners (distance d from the centre, foot f = d·n) the density is
+  /// ½|p|²(‖A‖² + |A(p − f)|²/d²) per unit planar area times det A (A the affine map to the mesh
+  /// triangle), a polynomial of degree 4 integrated exactly by a 6-point rule. Smooth in the
+  /// corners (no discrete split or depth), exact for any face size, and infinite for a
+  /// degenerating cap (d → 0) as the analytic stretch is. The regularizer and the L∞ stretch use
+  /// the same 6 points. Applies to SphereToSurface without a metric; the rest use PaperPieces.
+  Exact,
+  /// §3.4's numerical integration (split by the perpendicular, subdivide to max_piece_chord,
+  /// planar pieces), kept to reproduce the paper: its planar pieces are smaller than the
+  /// spherical triangle, so it overestimates stretch by O(chord²) (igea: efficiency 0.961959
+  /// where the exact integral of the same map gives 0.961974).
+  PaperPieces,
+};
+
 struct StretchOptions {
+  /// Integration rule (Exact by default; PaperPieces is the paper's).
+  StretchIntegration integration = StretchIntegration::Exact;
   /// Direction of the measured map (see StretchDirection).
   StretchDirection direction = StretchDirection::SphereToSurface;
   /// ε of the inverse-stretch regularizer ε(A_M/4π)^{p/2+1}Γ^p (§3.4), added to the paper's
@@ -38,10 +60,10 @@ struct StretchOptions {
   double regularizer_epsilon = 1e-4;
   /// p of the regularizer (§3.4 uses 6); any value ≥ 2.
   double regularizer_power = 6.0;
-  /// Pieces are subdivided 1-to-4 until their longest chord is below this (unit sphere, radians
-  /// ~ chord); smaller is more accurate and slower. Range (0, 2].
+  /// PaperPieces: pieces are subdivided 1-to-4 until their longest chord is below this (unit
+  /// sphere, radians ~ chord); smaller is more accurate and slower. Range (0, 2].
   double max_piece_chord = 0.1;
-  /// Hard cap on the 1-to-4 subdivision depth per piece (4^levels sub-pieces at most).
+  /// PaperPieces: hard cap on the 1-to-4 subdivision depth per piece (4^levels sub-pieces).
   int max_subdivision_levels = 5;
   /// Energy weight of faces flagged in Mesh::hole_faces (§5: holes may shrink but not vanish;
   /// kDefaultHoleWeight = 3e-2, holes.h says why it is not the paper's 1e-6).
@@ -62,8 +84,8 @@ struct FaceStretch {
   double energy = 0.0;        ///< ∫ L²(x)² dA (+ regularizer) over the face; +inf if degenerate
   double energy_plain = 0.0;  ///< the same without the regularizer
   double mesh_area = 0.0;     ///< area of the mesh triangle
-  double sphere_area = 0.0;   ///< sum of the planar piece areas (≈ spherical area)
-  double linf = 0.0;          ///< largest L∞ stretch over the face's pieces
+  double sphere_area = 0.0;   ///< sum of the planar piece areas (Exact: the planar triangle's)
+  double linf = 0.0;          ///< largest L∞ stretch over the pieces (Exact: the 6 points)
 };
 
 /// Stretch of the mesh triangle (p0, p1, p2) (positions already scaled so that A_M = 4π) mapped to
