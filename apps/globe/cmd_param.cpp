@@ -1,8 +1,9 @@
-// `globe param MESH -o PREFIX [--effort N] [--reproducible] [--threads N] [--seed N] [--json]
-// [--quiet]`: spherical parametrization (paper §3, sphere/parametrize.h). Writes PREFIX.sphere.obj
-// (the input's faces in input order, every vertex replaced by its unit-sphere point) and PREFIX.ply
-// (the input mesh with per-vertex float properties sx sy sz; for an input with holes the closed
-// mesh: input vertices and faces, then the added ones), both atomically.
+// `globe param MESH -o PREFIX [--effort N] [--reproducible] [--integration exact|paper]
+// [--threads N] [--seed N] [--json] [--quiet]`: spherical parametrization (paper §3,
+// sphere/parametrize.h). Writes PREFIX.sphere.obj (the input's faces in input order, every vertex
+// replaced by its unit-sphere point) and PREFIX.ply (the input mesh with per-vertex float
+// properties sx sy sz; for an input with holes the closed mesh: input vertices and faces, then the
+// added ones), both atomically.
 #include <unistd.h>
 #include <chrono>
 #include <cstdio>
@@ -28,6 +29,7 @@ struct ParamArgs {
   int threads = 0;
   std::uint64_t seed = 1;
   std::string method = "newton";
+  std::string integration = "exact";
   PipelineFlags pipeline;
   CommonFlags common;
 };
@@ -89,6 +91,11 @@ void run_param(const ParamArgs& a) {
   else if (a.method != "newton")
     throw_invalid_input("globe param: --method must be 'newton' or 'paper', not '" + a.method +
                         "'");
+  if (a.integration == "paper")
+    o.stretch.integration = StretchIntegration::PaperPieces;
+  else if (a.integration != "exact")
+    throw_invalid_input("globe param: --integration must be 'exact' or 'paper', not '" +
+                        a.integration + "'");
   const SphereParamResult r =
       parametrize_sphere(mesh, o, make_param_progress(a.common.quiet, mesh.n_vertices()));
 
@@ -139,6 +146,7 @@ void run_param(const ParamArgs& a) {
     j["effort"] = a.effort;
     j["reproducible"] = a.reproducible;
     j["method"] = a.method;
+    j["integration"] = a.integration;
     j["seed"] = a.seed;
     j["stretch_efficiency"] = r.stretch_efficiency;
     j["rms_stretch"] = r.rms_stretch;
@@ -202,6 +210,9 @@ void register_param_command(CLI::App& app) {
   sub->add_option("--seed", args->seed, "Random seed (results are deterministic for a seed)");
   sub->add_option("--method", args->method,
                   "Vertex optimizer: newton (default) or paper (random great-circle searches)");
+  sub->add_option("--integration", args->integration,
+                  "Stretch integral: exact (default; the gnomonic map's, in closed form) or paper "
+                  "(§3.4's planar pieces, which overestimate stretch slightly)");
   add_pipeline_flags(sub, args->pipeline);
   add_common_flags(sub, args->common);
   sub->callback([args] { run_param(*args); });

@@ -51,6 +51,30 @@ TEST(PipelineCli, ParamWritesInputVerticesOfAHoledMesh) {
   for (const Vec3& p : sphere.positions) EXPECT_NEAR(p.norm(), 1.0, 1e-6);
 }
 
+// --integration paper optimizes and measures with §3.4's planar pieces, which overestimate every
+// face's stretch: on the same mesh its efficiency is below the exact integral's; a bad value is
+// one error line.
+TEST(PipelineCli, ParamIntegrationChoosesTheStretchIntegral) {
+  auto dir = test::temp_dir();
+  write_mesh(shapes::icosphere(3), dir / "s.obj");
+  auto run = [&](const std::string& integration) {
+    return test::run_cli("param '" + (dir / "s.obj").string() + "' -o '" + (dir / "p").string() +
+                         "' --effort 0 --quiet --json --integration " + integration);
+  };
+  auto exact = run("exact"), paper = run("paper");
+  ASSERT_EQ(exact.exit_code, 0) << exact.err;
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  const auto je = nlohmann::json::parse(exact.out), jp = nlohmann::json::parse(paper.out);
+  EXPECT_EQ(je["integration"], "exact");
+  EXPECT_EQ(jp["integration"], "paper");
+  EXPECT_GT(je["stretch_efficiency"].get<double>(), jp["stretch_efficiency"].get<double>());
+  EXPECT_LE(je["stretch_efficiency"].get<double>(), 1.0);
+  auto bad = run("gauss");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_EQ(bad.err,
+            "globe: error: globe param: --integration must be 'exact' or 'paper', not 'gauss'\n");
+}
+
 TEST(PipelineCli, RejectsGenusOneAndSeveralComponentsWithOneLine) {
   auto dir = test::temp_dir();
   write_mesh(shapes::torus(16, 8), dir / "torus.obj");
