@@ -171,7 +171,6 @@ MeshInfo analyze_mesh(const Mesh& mesh) {
       continue;
     }
     const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &p = mesh.positions[t[2]];
-    info.signed_volume += a.dot(b.cross(p)) / 6.0;
     const detail::FaceQuality q = detail::face_quality(a, b, p);
     info.area += q.area;
     if (q.zero_area) {
@@ -185,6 +184,7 @@ MeshInfo analyze_mesh(const Mesh& mesh) {
   info.degenerate_faces = info.repeated_index_faces + info.zero_area_faces;
   info.min_angle_deg = any_angle ? min_angle * 180.0 / kPi : 0.0;
   info.bbox_diagonal = globe::bbox_diagonal(mesh);
+  info.signed_volume = globe::signed_volume(mesh);
 
   {
     // Coincident positions among referenced vertices (bitwise, +0 == -0).

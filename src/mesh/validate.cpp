@@ -379,10 +379,7 @@ PreparedMesh prepare_pipeline_input(const Mesh& input, const PipelineInputOption
         ++out.flipped_faces;
       }
     }
-    double volume = 0.0;
-    for (const Face& t : r.faces)
-      volume += r.positions[t[0]].dot(r.positions[t[1]].cross(r.positions[t[2]]));
-    if (info.boundary_loops == 0 && volume < 0.0) {
+    if (info.boundary_loops == 0 && signed_volume(r) < 0.0) {
       for (Face& t : r.faces) std::swap(t[1], t[2]);
       out.notes.push_back("faces were oriented inward: flipped all faces to face outward");
       out.flipped_faces = nf - out.flipped_faces;

@@ -23,13 +23,6 @@ namespace {
 
 using test::remove_faces;
 
-double signed_volume(const Mesh& m) {
-  double v = 0.0;
-  for (const Face& t : m.faces)
-    v += m.positions[t[0]].dot(m.positions[t[1]].cross(m.positions[t[2]])) / 6.0;
-  return v;
-}
-
 // The properties every filled mesh must have.
 void expect_closed_and_clean(const Mesh& input, const HoleFillResult& r) {
   const auto facts = test::surface_facts(r.mesh);

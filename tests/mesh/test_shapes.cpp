@@ -8,14 +8,6 @@
 namespace globe {
 namespace {
 
-// Signed volume of a closed mesh: positive iff it is outward oriented.
-double signed_volume(const Mesh& m) {
-  double v = 0;
-  for (const Face& f : m.faces)
-    v += m.positions[f[0]].dot(m.positions[f[1]].cross(m.positions[f[2]])) / 6.0;
-  return v;
-}
-
 TEST(Shapes, PlatonicSolidsHaveEulerCharacteristicTwoAndOutwardOrientation) {
   for (const Mesh& m : {shapes::tetrahedron(), shapes::octahedron(), shapes::cube(),
                         shapes::icosahedron(), shapes::icosphere(2), shapes::uv_sphere(8, 12)}) {

@@ -122,6 +122,25 @@ TEST(Validate, OrientationMadeConsistentAndOutward) {
   EXPECT_EQ(canonical(q.mesh.faces), canonical(shapes::icosphere(1).faces));
 }
 
+// Issue 6: a model far from the origin keeps its orientation. Its volume about the origin is a
+// sum of terms of 1e18 that cancel to rounding noise, which flipped half of such inputs (the
+// knight translated by 1e6 was reported "oriented inward" and parametrized reversed).
+TEST(Validate, OrientationOfAModelFarFromTheOriginIsItsOwn) {
+  for (double offset : {1e6, -1e6, 1e9}) {
+    for (bool inward : {false, true}) {
+      Mesh m = shapes::icosphere(3);
+      for (Vec3& p : m.positions) p = 0.1 * p + Vec3(offset, -0.5 * offset, offset);
+      if (inward)
+        for (Face& f : m.faces) std::swap(f[1], f[2]);
+      PreparedMesh p = prepare_pipeline_input(m);
+      EXPECT_GT(p.info.signed_volume, 0.0) << offset;
+      EXPECT_NEAR(p.info.signed_volume, 4.0 / 3.0 * kPi * 1e-3, 1e-4) << offset;
+      EXPECT_EQ(p.flipped_faces, inward ? m.n_faces() : 0) << offset << " " << inward;
+      EXPECT_EQ(p.notes.size(), inward ? 1u : 0u) << offset << " " << inward;
+    }
+  }
+}
+
 TEST(Validate, NanPositionRejected) {
   Mesh m = shapes::cube();
   m.positions[3].y() = std::nan("");

@@ -41,5 +41,12 @@ double face_area(const Mesh& mesh, Index f);
 double surface_area(const Mesh& mesh);
 /// Length of the bounding-box diagonal (0 for an empty mesh).
 double bbox_diagonal(const Mesh& mesh);
+/// Centre of the bounding box of all vertices (0 for an empty mesh).
+Vec3 bbox_center(const Mesh& mesh);
+/// Σ over faces of det[a − o, b − o, c − o] / 6 with o = bbox_center(mesh): the enclosed volume of
+/// a closed mesh (> 0 if its faces face outward). Taken about the box centre, not the origin, so
+/// that a model far from the origin (translated by 1e6) gets the sign of its own shape, not of
+/// the rounding noise of its position.
+double signed_volume(const Mesh& mesh);
 
 }  // namespace globe
