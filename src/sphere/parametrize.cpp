@@ -59,6 +59,9 @@ Schedule schedule_for(int effort) {
 // before each level's Newton steps: a few spots that insertion left nearly degenerate would
 // otherwise force every global step to backtrack (bunny: t = 1/8 instead of 1).
 constexpr double kHealDensityFactor = 3.0;
+// With continuous_line_search, that mean is taken with every face's density capped at this
+// multiple of the median density.
+constexpr double kHealCapFactor = 10.0;
 
 // Insertion batches: #V / kBatchDivisor vsplits (at least 1, at most kMaxBatch) are applied
 // before their queued vertex visits run (see the insertion loop).
@@ -301,6 +304,17 @@ SphereParamResult parametrize_with(
       etot += fenergy[f];
       atot += farea[f];
     }
+    if (options.continuous_line_search && nf > 0) {
+      // The mean density without the spots it is meant to find: each face's energy capped at
+      // kHealCapFactor × the median density (horse: one spot of energy 6e7 entering the final
+      // level raised the plain mean so far that it selected 3 seeds and stayed).
+      std::vector<double> sorted(density);
+      auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(nf / 2);
+      std::nth_element(sorted.begin(), mid, sorted.end());
+      const double cap = kHealCapFactor * *mid;
+      etot = 0.0;
+      for (Index f = 0; f < nf; ++f) etot += std::min(fenergy[f], cap * farea[f]);
+    }
     heal_seeds.clear();
     for (Index f = 0; f < nf; ++f)
       if (density[f] > kHealDensityFactor * etot / atot)
@@ -348,6 +362,10 @@ SphereParamResult parametrize_with(
       // level converges to where scaled and translated copies agree to 1e-9 (the knight test in
       // tests/holes/test_scale_invariance.cpp), the chord-space one to 1e-4 only.
       go.chord_space_projection = options.effort < 5;
+      if (options.continuous_line_search) {
+        go.exact_max_step = true;
+        go.decrement_stop = 2.0;
+      }
       const auto gs = detail::global_newton(gp, stretch, go);
       r.global_newton_iterations += gs.iterations;
       r.seconds_newton_hessians += gs.seconds_hessian;

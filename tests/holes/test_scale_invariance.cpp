@@ -21,6 +21,9 @@
 namespace globe {
 namespace {
 
+// Set to false to see KnightContinuousLineSearchAgreesTo1e7 fail without the option.
+constexpr bool kContinuousLineSearch = true;
+
 Mesh transformed(const Mesh& in, double scale, const Vec3& offset) {
   Mesh out = in;
   for (Vec3& p : out.positions) p = scale * p + offset;
@@ -132,6 +135,23 @@ TEST(ScaleInvariance, Bunny7kReproducibleAgreesTo1e8) {
   for (const Case& c : kIssueCases)
     EXPECT_NEAR(parametrize_sphere(transformed(bunny, c.scale, c.offset), o).stretch_efficiency,
                 reference, 1e-8)
+        << c.what;
+}
+
+// SphereParamOptions::continuous_line_search at the default effort: the first Newton step is
+// min(1, 0.9 × the exact longest feasible step) instead of a feasibility bisection on a 1/64 grid,
+// and a level stops only when the Newton decrement is small too. On the knight the four copies
+// then agree to ~3e-8 (measured), without it to ~2e-7, which the 1e-7 asserted here rejects.
+TEST(ScaleInvariance, KnightContinuousLineSearchAgreesTo1e7) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
+  SphereParamOptions o;
+  o.threads = 1;
+  o.continuous_line_search = kContinuousLineSearch;
+  const double reference = parametrize_sphere(knight, o).stretch_efficiency;
+  for (const Case& c : kIssueCases)
+    EXPECT_NEAR(parametrize_sphere(transformed(knight, c.scale, c.offset), o).stretch_efficiency,
+                reference, 1e-7)
         << c.what;
 }
 

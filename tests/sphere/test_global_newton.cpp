@@ -22,13 +22,14 @@ struct NewtonRun {
 
 NewtonRun run(const Mesh& m, const detail::GlobalNewtonOptions& o,
               detail::PreparedNewtonSystem* prepared = nullptr,
-              const Index* prepared_vertex = nullptr) {
+              const Index* prepared_vertex = nullptr, const Vec3& start_shift = Vec3::Zero()) {
   const double scale = std::sqrt(kFourPi / surface_area(m));
   std::vector<Vec3> pos(m.positions.size());
   NewtonRun r;
   for (std::size_t v = 0; v < pos.size(); ++v) {
     pos[v] = scale * m.positions[v];
-    r.sphere.push_back(m.positions[v].normalized());
+    // start_shift ≠ 0: the radial map seen from an interior point (still an embedding).
+    r.sphere.push_back((m.positions[v].normalized() + start_shift).normalized());
   }
   const std::vector<double> weight(m.faces.size(), 1.0);
   detail::GlobalNewtonProblem p;
@@ -72,6 +73,33 @@ TEST(GlobalNewton, OrderingsAndProjectionsReachTheSameMinimum) {
   }
   EXPECT_NEAR(a.stats.energy_after, b.stats.energy_after, 1e-6 * a.stats.energy_after);
   EXPECT_NEAR(a.stats.energy_after, c.stats.energy_after, 1e-5 * a.stats.energy_after);
+}
+
+// Session 6 (docs/robustness.md): exact_max_step starts every line search at min(1, 0.9 × the
+// exact longest step keeping all triangles positive); with the decrement stop it keeps the map an
+// embedding and reaches the minimum the default line search reaches.
+TEST(GlobalNewton, ExactMaxStepKeepsAnEmbeddingAndReachesTheSameMinimum) {
+  const Mesh m = test::bent_ellipsoid(3);  // 642 vertices
+  detail::GlobalNewtonOptions base;
+  base.max_iterations = 60;
+  base.relative_tolerance = 1e-8;
+  base.threads = 1;
+  detail::GlobalNewtonOptions exact = base;
+  exact.exact_max_step = true;
+  exact.decrement_stop = 2.0;
+  // Seen from (0, 0, 0.8): most of the mesh crowds into a small cap, and full Newton steps flip.
+  const Vec3 shift(0.0, 0.0, 0.8);
+  const NewtonRun a = run(m, base, nullptr, nullptr, shift);
+  const NewtonRun b = run(m, exact, nullptr, nullptr, shift);
+  std::printf("default %d steps %.15g; exact max step %d steps (%d limited) %.15g\n",
+              a.stats.iterations, a.stats.energy_after, b.stats.iterations, b.stats.limited_steps,
+              b.stats.energy_after);
+  EXPECT_GT(b.stats.limited_steps, 0);
+  EXPECT_LT(b.stats.energy_after, 0.9 * b.stats.energy_before);
+  for (const Face& f : m.faces)
+    ASSERT_TRUE(
+        is_positive_spherical_triangle(b.sphere[f[0]], b.sphere[f[1]], b.sphere[f[2]], 0.0));
+  EXPECT_NEAR(a.stats.energy_after, b.stats.energy_after, 1e-6 * a.stats.energy_after);
 }
 
 // Session 5 (docs/robustness.md): the projected Hessian converges only linearly, because each

@@ -39,6 +39,53 @@ using SpMat = Eigen::SparseMatrix<double>;
 // Faces per chunk of the Hessian loop (see global_newton).
 constexpr Index kChunk = 16384;
 
+// The first t in (0, reach] where the orientation det[p0 + t d0, p1 + t d1, p2 + t d2] (a cubic
+// in t; the normalization onto the sphere does not change its sign) reaches 0, +inf if it stays
+// positive on [0, reach] (0 if it is not positive at t = 0). Computed on monotone pieces (split at
+// the derivative's roots) by bisection to full precision: a continuous function of the points and
+// the step, unlike a bisection of the feasibility test on a fixed grid of t, whose last bit flips
+// between inputs that differ in their last bits.
+double first_flip(const Vec3 p[3], const Vec3 d[3], double reach) {
+  auto det = [](const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); };
+  const double c0 = det(p[0], p[1], p[2]);
+  const double c1 = det(d[0], p[1], p[2]) + det(p[0], d[1], p[2]) + det(p[0], p[1], d[2]);
+  const double c2 = det(d[0], d[1], p[2]) + det(d[0], p[1], d[2]) + det(p[0], d[1], d[2]);
+  const double c3 = det(d[0], d[1], d[2]);
+  auto P = [&](double t) { return c0 + t * (c1 + t * (c2 + t * c3)); };
+  if (!(c0 > 0.0)) return 0.0;
+  double br[4] = {0.0, reach, reach, reach};
+  int nb = 1;
+  // Roots of P' = c1 + 2 c2 t + 3 c3 t² inside (0, reach).
+  const double qa = 3.0 * c3, qb = 2.0 * c2, qc = c1;
+  if (qa != 0.0) {
+    const double disc = qb * qb - 4.0 * qa * qc;
+    if (disc >= 0.0) {
+      const double sq = std::sqrt(disc);
+      const double q = -0.5 * (qb + (qb >= 0.0 ? sq : -sq));
+      double r1 = q != 0.0 ? q / qa : 0.0, r2 = q != 0.0 ? qc / q : 0.0;
+      if (r1 > r2) std::swap(r1, r2);
+      if (r1 > 0.0 && r1 < reach) br[nb++] = r1;
+      if (r2 > 0.0 && r2 < reach && r2 != r1) br[nb++] = r2;
+    }
+  } else if (qb != 0.0) {
+    const double r = -qc / qb;
+    if (r > 0.0 && r < reach) br[nb++] = r;
+  }
+  br[nb++] = reach;
+  std::sort(br, br + nb);
+  for (int k = 0; k + 1 < nb; ++k) {
+    double lo = br[k], hi = br[k + 1];
+    if (P(hi) > 0.0) continue;
+    for (int i = 0; i < 80 && hi - lo > 0.0; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      if (mid <= lo || mid >= hi) break;
+      (P(mid) > 0.0 ? lo : hi) = mid;
+    }
+    return hi;
+  }
+  return kInf;
+}
+
 // Face loops below this size run serially (the arena costs more than it saves).
 template <class F>
 void parallel_faces(Index n, int threads, const F& body) {
@@ -743,9 +790,31 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     bool accepted = false;
     double rel = 0.0;
     double t = 1.0;
+    if (options.exact_max_step) {
+      // The longest step that keeps every triangle positive, from the cubics of the face
+      // orientations; the first step tried is min(1, 0.9 of it): a continuous function of the
+      // input, where "full step if feasible, else a bisection on a 1/64 grid" jumps.
+      parallel_faces(nf, threads, [&](Index f) {
+        const Face& tf = faces[f];
+        Vec3 p[3], d[3];
+        for (int a = 0; a < 3; ++a) {
+          const Index v = tf[a];
+          const int k = var[v];
+          p[a] = pr.sphere[v];
+          d[a] = k < 0 ? Vec3::Zero() : Vec3(D[2 * k] * U[v] + D[2 * k + 1] * W[v]);
+        }
+        fa[f] = first_flip(p, d, 1.0 / 0.9);
+      });
+      double tmax = kInf;
+      for (Index f = 0; f < nf; ++f) tmax = std::min(tmax, fa[f]);
+      t = std::min(1.0, 0.9 * tmax);
+      if (t < 1.0) ++st.limited_steps;
+    }
     for (int ls = 0; ls < 30; ++ls, t *= 0.5) {
       double enew = try_step(t, cand);
-      if (ls == 0 && enew == kInf && options.feasible_bisection > 0) {
+      if (options.exact_max_step) {
+        // Nothing to do: t started at min(1, 0.9 · the longest feasible step), see above.
+      } else if (ls == 0 && enew == kInf && options.feasible_bisection > 0) {
         // The full step flips a triangle (igea's final level: every step, a few spots). Find
         // the longest feasible step by bisection on feasibility alone (no energy evaluations)
         // and try 0.9 of it before halving from there.
@@ -792,8 +861,11 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     if (rel < options.exact_hessian_below) exact_phase = true;
     stale_run = fresh ? 0 : stale_run + 1;
     if (fresh) fresh_rel = rel;
-    const bool small = rel < options.relative_tolerance &&
-                       (t == 1.0 || -slope < options.relative_tolerance * ecur);
+    const bool small = options.decrement_stop > 0.0
+                           ? rel < options.relative_tolerance &&
+                                 -slope < options.decrement_stop * options.relative_tolerance * ecur
+                           : rel < options.relative_tolerance &&
+                                 (t == 1.0 || -slope < options.relative_tolerance * ecur);
     if (small) {
       // A stale step's small gain says little about what a fresh one would do, unless the
       // fresh step before it was already small.

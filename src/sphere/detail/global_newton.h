@@ -80,6 +80,13 @@ struct GlobalNewtonOptions {
   /// When the full step flips a triangle: bisection steps on feasibility alone for the longest
   /// feasible step, 0.9 of which is tried before halving (0 = plain halving from 1).
   int feasible_bisection = 6;
+  /// When the full step flips a triangle: try 0.9 of the exact longest feasible step (the
+  /// first root of each face's orientation cubic) instead of the feasibility bisection, whose
+  /// 1/64 grid makes the step length jump between inputs that differ in the last bits.
+  bool exact_max_step = false;
+  /// > 0: a small gain stops only if the Newton decrement -g·d is also below this multiple of
+  /// the tolerance (relative), even after a full step.
+  double decrement_stop = 0.0;
   /// Steps in a row (at most) that reuse the last factorization with a new gradient (0 =
   /// refactor at every step: plain projected Newton, the default). Measured at 3 (default
   /// effort): bunny -6 % CPU at 0.7158 instead of 0.7160, but cow 0.4356 -> 0.4336 and horse
@@ -98,6 +105,7 @@ struct GlobalNewtonStats {
   int factorizations = 0;
   int exact_attempts = 0;  ///< factorizations of the unprojected Hessian (exact_hessian_below)
   int exact_failures = 0;  ///< ... that were not positive definite
+  int limited_steps = 0;   ///< exact_max_step: line searches that started below t = 1
   double energy_before = 0.0;
   double energy_after = 0.0;
   double seconds_hessian = 0.0;
