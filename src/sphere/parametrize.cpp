@@ -313,7 +313,8 @@ SphereParamResult parametrize_with(
       std::nth_element(sorted.begin(), mid, sorted.end());
       const double cap = kHealCapFactor * *mid;
       etot = 0.0;
-      for (Index f = 0; f < nf; ++f) etot += std::min(fenergy[f], cap * farea[f]);
+      for (Index f = 0; f < nf; ++f)
+        etot += density[f] > cap ? fenergy[f] * (cap / density[f]) : fenergy[f];
     }
     heal_seeds.clear();
     for (Index f = 0; f < nf; ++f)

@@ -87,14 +87,16 @@ struct SphereParamOptions {
   /// translations by 1e6: bunny-7k agrees to 1e-9, bunny to 1.8e-7, cow to 1.9e-5, but one knight
   /// copy ends in another minimum (1.9e-4); costs 4–9× the CPU time.
   bool reproducible = false;
-  /// Removes two discrete decisions of the all-vertex Newton steps that flip between scaled
-  /// copies (docs/robustness.md, session 6): the first step tried is min(1, 0.9 × the exact
-  /// longest step that keeps every triangle positive, from each face's orientation cubic)
-  /// instead of "1 if feasible, else 0.9 × a 6-step feasibility bisection" (a 1/64 grid), and
-  /// a level stops on a small gain only when the Newton decrement is small too (< 2 × the
-  /// tolerance; before, a full step's small gain sufficed). Off by default: measured at effort
-  /// 2, 4 copies (×1e-6, ×1e6, +1e6): knight 2.5e-8 (default 1.9e-7), cow 5e-5 (2.3e-4),
-  /// dinosaur-4k 1.7e-3 (9.7e-4): issue 6's 1e-6 is not met on every model.
+  /// Removes decisions of the all-vertex Newton steps that flip between scaled copies
+  /// (docs/robustness.md, session 6): the first step tried is min(1, 0.9 × the exact longest
+  /// step that keeps every triangle positive, from each face's orientation cubic) instead of
+  /// "1 if feasible, else 0.9 × a 6-step feasibility bisection" (a 1/64 grid); a level stops on
+  /// a small gain only when the Newton decrement is small too (< 2 × the tolerance; before, a
+  /// full step's small gain sufficed); the healing pass compares with the mean density taken
+  /// with every face capped at 10 × the median. Off by default: at effort 2, 4 copies (×1e-6,
+  /// ×1e6, +1e6), threads 1: knight 1.7e-8 (default 1.9e-7), bunny-7k 4.1e-10 (1.3e-6), but cow
+  /// 6.1e-5 (2.3e-4) and dinosaur-4k 4.3e-4 (9.7e-4), and horse, gargoyle, armadillo and
+  /// dinosaur lose 1.3e-4–3.9e-4 of efficiency (bench/RESULTS-scale6.md); CPU +2–4 %.
   bool continuous_line_search = false;
   /// Levels with more vertices than this replace the all-vertex Newton steps by a one-vertex
   /// priority-queue relaxation (up to 4 visits per vertex): the sparse Cholesky grows like

@@ -80,9 +80,11 @@ struct GlobalNewtonOptions {
   /// When the full step flips a triangle: bisection steps on feasibility alone for the longest
   /// feasible step, 0.9 of which is tried before halving (0 = plain halving from 1).
   int feasible_bisection = 6;
-  /// When the full step flips a triangle: try 0.9 of the exact longest feasible step (the
-  /// first root of each face's orientation cubic) instead of the feasibility bisection, whose
-  /// 1/64 grid makes the step length jump between inputs that differ in the last bits.
+  /// Every line search starts at min(1, 0.9 × the exact longest feasible step: the first root
+  /// on (0, 1/0.9] of each face's orientation cubic, min over faces) — a continuous function of
+  /// the input — instead of "1 if feasible, else the feasibility bisection", whose 1/64 grid
+  /// makes the step jump between inputs that differ in the last bits (feasible_bisection is
+  /// then unused).
   bool exact_max_step = false;
   /// > 0: a small gain stops only if the Newton decrement -g·d is also below this multiple of
   /// the tolerance (relative), even after a full step.
