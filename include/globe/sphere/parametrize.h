@@ -29,7 +29,8 @@ struct SphereParamOptions {
   /// Time/quality trade-off 0..5 (docs/sphere.md). Per level: ring passes after an insertion,
   /// global relaxation every ×growth of #V, all-vertex Newton steps (at most, stopping when the
   /// relative energy decrease falls below the tolerance) per relaxation / final one:
-  ///  0: 1 pass, ×4, 20 @ 1e-3 / 5 @ 1e-3, integration pieces ≤ 0.3
+  ///  0: 1 pass, ×4, 20 @ 1e-3 / 5 @ 1e-3, integration pieces ≤ 0.3 (StretchIntegration::
+  ///     PaperPieces only; the default exact integral has no pieces)
   ///  1: 1 pass, ×4, 30 @ 1e-3 / 10 @ 3e-4, ≤ 0.3
   ///  2 (default): 1 pass, ×4, 30 @ 1e-3 / 30 @ 2e-4, ≤ 0.3
   ///  3: 1 pass, ×2, 30 @ 3e-4 / 60 @ 3e-5, ≤ 0.2
@@ -76,16 +77,17 @@ struct SphereParamOptions {
   double final_tolerance = 0.0;
   /// The same tolerance for the intermediate relaxations (0 = effort's).
   double level_tolerance = 0.0;
-  /// All-vertex Newton line searches evaluate the integration planned at the step's start (a
-  /// smooth function) instead of the adaptive integration, whose jumps stall the steps; the
-  /// plans are kept once a step gains < 1e-3. Off by default: at the default tolerances it
-  /// changes nothing measurable but the trajectory (docs/robustness.md).
+  /// PaperPieces only (the exact integral has no plans): all-vertex Newton line searches evaluate
+  /// the integration planned at the step's start (a smooth function) instead of the adaptive
+  /// integration, whose jumps stall the steps; the plans are kept once a step gains < 1e-3. Off
+  /// by default: at the default tolerances it changes nothing measurable but the trajectory
+  /// (docs/robustness.md).
   bool smooth_line_search = false;
   /// Issue 6's scale/position invariance, as far as it goes (docs/robustness.md): the smooth
   /// line search, and every level converged to a relative gain of 1e-9 (at most 300 steps;
-  /// explicit tolerance/step overrides still win). Measured at effort 2 under ×1e-6, ×1e6 and
-  /// translations by 1e6: bunny-7k agrees to 1e-9, bunny to 1.8e-7, cow to 1.9e-5, but one knight
-  /// copy ends in another minimum (1.9e-4); costs 4–9× the CPU time.
+  /// explicit tolerance/step overrides still win). Measured with the exact integral at effort 2
+  /// under ×1e-6, ×1e6 and translations by 1e6: knight agrees to 2.4e-11, bunny-7k to 8.4e-11,
+  /// dinosaur-4k to 1.6e-5, but one cow copy ends in another minimum (1.4e-2); costs 4–9× the CPU.
   bool reproducible = false;
   /// Removes decisions of the all-vertex Newton steps that flip between scaled copies
   /// (docs/robustness.md, session 6): the first step tried is min(1, 0.9 × the exact longest
