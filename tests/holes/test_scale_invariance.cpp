@@ -3,11 +3,13 @@
 //
 // Measured state (docs/robustness.md): scaling by a power of two is bit-exact (no absolute
 // epsilon anywhere in PM + parametrization); the progressive mesh is the same under any scale
-// or translation; at the default effort the efficiency still moves by about the final level's
-// stopping tolerance (1e-4) because the optimizer stops where ulp-level differences leave it. The
-// translation by 1e6 that broke session 1's optimizer (0.031 instead of 0.272) is now tested; the
-// strict 1e-6 requirement holds at effort 5 on the knight (KnightAgreesTo1e6AtEffort5), and
-// SphereParamOptions::reproducible meets it on bunny-7k (Bunny7kReproducibleAgreesTo1e8).
+// or translation; with the exact stretch integral (session 6) the knight's four copies agree to
+// 1.9e-7 at the default effort (KnightDefaultEffortAgreesTo1e6), but cow and dinosaur-4k still
+// differ by 2e-4-1e-3 there, because the unconverged levels let ulp-level differences grow until
+// a decision (healing order, line search) flips. The translation by 1e6 that broke session 1's
+// optimizer (0.031 instead of 0.272) is tested; effort 5 (KnightAgreesTo1e6AtEffort5),
+// SphereParamOptions::reproducible (Bunny7kReproducibleAgreesTo1e8) and continuous_line_search
+// (KnightContinuousLineSearchAgreesTo1e7) are tested more tightly.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -54,12 +56,23 @@ const Case kIssueCases[] = {{"scaled by 1e-6", 1e-6, Vec3::Zero()},
                             {"translated by 1e6", 1.0, Vec3(1e6, 1e6, 1e6)},
                             {"scaled by 1e6, translated by 1e6", 1e6, Vec3(1e6, -1e6, 1e6)}};
 
-void expect_close(const Mesh& base, double tolerance) {
-  const double reference = efficiency(base);
-  ASSERT_TRUE(std::isfinite(reference));
+// Parametrizes `base` and its four kIssueCases copies with `o` and expects the copies'
+// efficiencies within `tolerance` of the original's, which it returns.
+double expect_copies_agree(const Mesh& base, const SphereParamOptions& o, double tolerance) {
+  const double reference = parametrize_sphere(base, o).stretch_efficiency;
+  EXPECT_TRUE(std::isfinite(reference));
   for (const Case& c : kIssueCases)
-    EXPECT_NEAR(efficiency(transformed(base, c.scale, c.offset)), reference, tolerance)
+    EXPECT_NEAR(parametrize_sphere(transformed(base, c.scale, c.offset), o).stretch_efficiency,
+                reference, tolerance)
         << base.name << " " << c.what;
+  return reference;
+}
+
+SphereParamOptions one_thread(int effort) {
+  SphereParamOptions o;
+  o.effort = effort;
+  o.threads = 1;
+  return o;
 }
 
 TEST(ScaleInvariance, PowerOfTwoScalingIsBitExact) {
@@ -84,7 +97,7 @@ TEST(ScaleInvariance, KnightScaledAgreesWithin5e2) {
 }
 
 TEST(ScaleInvariance, EllipsoidAgreesWithin1e2) {
-  expect_close(ellipsoid(), 1e-2);
+  expect_copies_agree(ellipsoid(), one_thread(0), 1e-2);
 }
 
 // Knight translated by (1e6, 1e6, 1e6): 0.031 instead of 0.272 with session 1's optimizer; since
@@ -112,30 +125,28 @@ TEST(ScaleInvariance, CowScaledBy1e6ConvergesLikeTheOriginal) {
 // final tolerance, 2e-4 (docs/robustness.md).
 TEST(ScaleInvariance, KnightAgreesTo1e6AtEffort5) {
   GLOBE_REQUIRE_SHARED_MODELS();
-  const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
-  const double reference = efficiency(knight, 5);
-  for (const Case& c : kIssueCases)
-    EXPECT_NEAR(efficiency(transformed(knight, c.scale, c.offset), 5), reference, 1e-6) << c.what;
+  expect_copies_agree(read_mesh(test::shared_models_dir() / "knight.obj"), one_thread(5), 1e-6);
 }
 
-// SphereParamOptions::reproducible: Newton line searches on the planned (smooth) quadrature and
-// every level converged to 1e-9. At the default effort bunny-7k's copies spread 6e-7 (knight
-// 8.5e-4: their steps stall at different jumps of the adaptive quadrature); reproducible ones
-// agree to 1e-9 in all four cases (measured; docs/robustness.md; 1e-8 asserted, so the default's
-// 6e-7 would fail), with a higher efficiency (0.70806 instead of 0.70765). The knight is not a good
-// case here: its × 1e6 + (1e6, -1e6, 1e6) copy ends in another minimum even so (1.9e-4 away).
+// Issue 6's requirement at the default effort, met on the knight since the stretch integral is
+// exact (session 6): 1.9e-7 (measured); with the paper's planar pieces, whose plans jump between
+// the copies, 8.5e-4.
+TEST(ScaleInvariance, KnightDefaultEffortAgreesTo1e6) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  expect_copies_agree(read_mesh(test::shared_models_dir() / "knight.obj"),
+                      one_thread(SphereParamOptions{}.effort), 1e-6);
+}
+
+// SphereParamOptions::reproducible: every level converged to 1e-9. At the default effort
+// bunny-7k's copies spread 1.3e-6; reproducible ones agree to 8.4e-11 (measured with the exact
+// integral; docs/robustness.md; 1e-8 asserted, so the default's spread fails it), with a higher
+// efficiency (0.70845 instead of 0.70768).
 TEST(ScaleInvariance, Bunny7kReproducibleAgreesTo1e8) {
   GLOBE_REQUIRE_SHARED_MODELS();
   const Mesh bunny = read_mesh(test::shared_models_dir() / "bunny-7k.obj");
-  SphereParamOptions o;
-  o.threads = 1;
+  SphereParamOptions o = one_thread(SphereParamOptions{}.effort);
   o.reproducible = true;
-  const double reference = parametrize_sphere(bunny, o).stretch_efficiency;
-  EXPECT_GT(reference, efficiency(bunny, SphereParamOptions{}.effort));
-  for (const Case& c : kIssueCases)
-    EXPECT_NEAR(parametrize_sphere(transformed(bunny, c.scale, c.offset), o).stretch_efficiency,
-                reference, 1e-8)
-        << c.what;
+  EXPECT_GT(expect_copies_agree(bunny, o, 1e-8), efficiency(bunny, SphereParamOptions{}.effort));
 }
 
 // SphereParamOptions::continuous_line_search at the default effort: the first Newton step is
@@ -144,15 +155,9 @@ TEST(ScaleInvariance, Bunny7kReproducibleAgreesTo1e8) {
 // then agree to ~3e-8 (measured), without it to ~2e-7, which the 1e-7 asserted here rejects.
 TEST(ScaleInvariance, KnightContinuousLineSearchAgreesTo1e7) {
   GLOBE_REQUIRE_SHARED_MODELS();
-  const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
-  SphereParamOptions o;
-  o.threads = 1;
+  SphereParamOptions o = one_thread(SphereParamOptions{}.effort);
   o.continuous_line_search = kContinuousLineSearch;
-  const double reference = parametrize_sphere(knight, o).stretch_efficiency;
-  for (const Case& c : kIssueCases)
-    EXPECT_NEAR(parametrize_sphere(transformed(knight, c.scale, c.offset), o).stretch_efficiency,
-                reference, 1e-7)
-        << c.what;
+  expect_copies_agree(read_mesh(test::shared_models_dir() / "knight.obj"), o, 1e-7);
 }
 
 }  // namespace
