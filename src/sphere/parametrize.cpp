@@ -67,12 +67,19 @@ constexpr double kHealCapFactor = 10.0;
 // before their queued vertex visits run (see the insertion loop).
 constexpr std::size_t kBatchDivisor = 64;
 constexpr std::size_t kMaxBatch = 1024;
+// SphereParamOptions::reproducible: Newton steps (at most) of the final level, converged to a gain
+// of 1e-9 (dinosaur-4k needs 450-540 in all; 300 left its copies 3e-5 apart).
+constexpr int kReproducibleFinalSteps = 1000;
 
 Schedule effective_schedule(const SphereParamOptions& options) {
   Schedule sch = schedule_for(options.effort);
   if (options.reproducible) {
-    sch.level_newton = sch.final_newton = 300;
-    sch.level_tolerance = sch.final_tolerance = 1e-9;
+    // Only the final level is converged: its minimum is a continuous function of the input
+    // wherever the copies reach the same basin, which the unconverged coarse levels (as the
+    // effort has them) did on every model measured, while converging those too sent one cow
+    // copy into another basin (docs/robustness.md, session 6).
+    sch.final_newton = kReproducibleFinalSteps;
+    sch.final_tolerance = 1e-9;
   }
   if (options.global_growth > 1.0) sch.growth = options.global_growth;
   if (options.final_threshold > 0.0) sch.final_threshold = options.final_threshold;

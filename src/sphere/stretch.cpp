@@ -195,8 +195,7 @@ FaceStretch exact_face_stretch(const MeshTriangle& m, const Vec3& a, const Vec3&
     return r;
   }
   // ‖A‖² by the cotangent formula, det A = A_M / A_P.
-  const double a2 = (e01.dot(e02) * m.l12 - e12.dot(e01) * m.l20 + e02.dot(e12) * m.l01) /
-                    four_as2;
+  const double a2 = (e01.dot(e02) * m.l12 - e12.dot(e01) * m.l20 + e02.dot(e12) * m.l01) / four_as2;
   const double det_a = m.area / as;
   // The foot's barycentric coordinates: f = d·n lies in the plane, and the sub-triangle areas
   // (b − f) × (c − f) · n reduce to (b × c) · n because f ∥ n.
@@ -217,8 +216,8 @@ FaceStretch exact_face_stretch(const MeshTriangle& m, const Vec3& a, const Vec3&
     smax2 = std::max(smax2, 0.5 * (t + disc));
     if (o.regularizer_epsilon > 0.0) {
       const double inv_smin2 = (t + disc) / (2.0 * det2);  // Γ² = 1/σ2²
-      reg += k[3] * (half_p == 3.0 ? inv_smin2 * inv_smin2 * inv_smin2
-                                   : std::pow(inv_smin2, half_p));
+      reg +=
+          k[3] * (half_p == 3.0 ? inv_smin2 * inv_smin2 * inv_smin2 : std::pow(inv_smin2, half_p));
     }
   }
   r.energy_plain = 0.5 * m.area * plain;

@@ -8,7 +8,7 @@
 // differ by 2e-4-1e-3 there, because the unconverged levels let ulp-level differences grow until
 // a decision (healing order, line search) flips. The translation by 1e6 that broke session 1's
 // optimizer (0.031 instead of 0.272) is tested; effort 5 (KnightAgreesTo1e6AtEffort5),
-// SphereParamOptions::reproducible (Bunny7kReproducibleAgreesTo1e8) and continuous_line_search
+// SphereParamOptions::reproducible (Bunny7kAndCowReproducibleAgreeTo2e7) and continuous_line_search
 // (KnightContinuousLineSearchAgreesTo1e7) are tested more tightly.
 #include <gtest/gtest.h>
 
@@ -137,16 +137,19 @@ TEST(ScaleInvariance, KnightDefaultEffortAgreesTo1e6) {
                       one_thread(SphereParamOptions{}.effort), 1e-6);
 }
 
-// SphereParamOptions::reproducible: every level converged to 1e-9. At the default effort
-// bunny-7k's copies spread 1.3e-6; reproducible ones agree to 8.4e-11 (measured with the exact
-// integral; docs/robustness.md; 1e-8 asserted, so the default's spread fails it), with a higher
-// efficiency (0.70845 instead of 0.70768).
-TEST(ScaleInvariance, Bunny7kReproducibleAgreesTo1e8) {
+// SphereParamOptions::reproducible: the final level converged to 1e-9. At the default effort
+// bunny-7k's copies spread 1.3e-6 and the cow's 2.3e-4; reproducible ones agree to 2.8e-8 and
+// 6.4e-8 (measured; docs/robustness.md), with higher efficiencies (bunny-7k 0.70845 instead of
+// 0.70768, cow 0.43706 instead of 0.43603). Converging every level instead had sent one cow copy
+// into another minimum (0.4234, 1.4e-2 away).
+TEST(ScaleInvariance, Bunny7kAndCowReproducibleAgreeTo2e7) {
   GLOBE_REQUIRE_SHARED_MODELS();
-  const Mesh bunny = read_mesh(test::shared_models_dir() / "bunny-7k.obj");
   SphereParamOptions o = one_thread(SphereParamOptions{}.effort);
   o.reproducible = true;
-  EXPECT_GT(expect_copies_agree(bunny, o, 1e-8), efficiency(bunny, SphereParamOptions{}.effort));
+  for (const char* name : {"bunny-7k.obj", "cow.obj"}) {
+    const Mesh m = read_mesh(test::shared_models_dir() / name);
+    EXPECT_GT(expect_copies_agree(m, o, 2e-7), efficiency(m, SphereParamOptions{}.effort)) << name;
+  }
 }
 
 // SphereParamOptions::continuous_line_search at the default effort: the first Newton step is

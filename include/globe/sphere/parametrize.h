@@ -83,11 +83,11 @@ struct SphereParamOptions {
   /// by default: at the default tolerances it changes nothing measurable but the trajectory
   /// (docs/robustness.md).
   bool smooth_line_search = false;
-  /// Issue 6's scale/position invariance, as far as it goes (docs/robustness.md): the smooth
-  /// line search, and every level converged to a relative gain of 1e-9 (at most 300 steps;
-  /// explicit tolerance/step overrides still win). Measured with the exact integral at effort 2
-  /// under ×1e-6, ×1e6 and translations by 1e6: knight agrees to 2.4e-11, bunny-7k to 8.4e-11,
-  /// dinosaur-4k to 1.6e-5, but one cow copy ends in another minimum (1.4e-2); costs 4–9× the CPU.
+  /// Issue 6's scale/position invariance (docs/robustness.md): the final level converged to a
+  /// relative gain of 1e-9 (at most 1000 Newton steps; explicit overrides still win), the
+  /// coarser levels as the effort has them (plus the smooth line search for PaperPieces).
+  /// Measured at effort 2 under ×1e-6, ×1e6 and translations by 1e6: knight agrees to 3.2e-9,
+  /// bunny-7k to 2.8e-8, cow to 6.4e-8, dinosaur-4k to 9.9e-8; costs 6–25× the CPU time.
   bool reproducible = false;
   /// Removes decisions of the all-vertex Newton steps that flip between scaled copies
   /// (docs/robustness.md, session 6): the first step tried is min(1, 0.9 × the exact longest
