@@ -48,6 +48,15 @@ NewtonRun run(const Mesh& m, const detail::GlobalNewtonOptions& o,
   return r;
 }
 
+// One thread (reproducible step counts), at most `max_iterations` steps to `relative_tolerance`.
+detail::GlobalNewtonOptions serial(int max_iterations, double relative_tolerance) {
+  detail::GlobalNewtonOptions o;
+  o.max_iterations = max_iterations;
+  o.relative_tolerance = relative_tolerance;
+  o.threads = 1;
+  return o;
+}
+
 TEST(GlobalNewton, OrderingsAndProjectionsReachTheSameMinimum) {
   const Mesh m = test::bent_ellipsoid(4);  // 2562 vertices
   detail::GlobalNewtonOptions base;
@@ -80,10 +89,7 @@ TEST(GlobalNewton, OrderingsAndProjectionsReachTheSameMinimum) {
 // embedding and reaches the minimum the default line search reaches.
 TEST(GlobalNewton, ExactMaxStepKeepsAnEmbeddingAndReachesTheSameMinimum) {
   const Mesh m = test::bent_ellipsoid(3);  // 642 vertices
-  detail::GlobalNewtonOptions base;
-  base.max_iterations = 60;
-  base.relative_tolerance = 1e-8;
-  base.threads = 1;
+  const detail::GlobalNewtonOptions base = serial(60, 1e-8);
   detail::GlobalNewtonOptions exact = base;
   exact.exact_max_step = true;
   exact.decrement_stop = 2.0;
@@ -108,10 +114,7 @@ TEST(GlobalNewton, ExactMaxStepKeepsAnEmbeddingAndReachesTheSameMinimum) {
 // converges quadratically on a smooth problem and reaches at least as low an energy.
 TEST(GlobalNewton, ExactEndPhaseConvergesInFewerSteps) {
   const Mesh m = test::bent_ellipsoid(3);  // 642 vertices
-  detail::GlobalNewtonOptions projected;
-  projected.max_iterations = 200;
-  projected.relative_tolerance = 1e-13;
-  projected.threads = 1;
+  detail::GlobalNewtonOptions projected = serial(200, 1e-13);
   detail::GlobalNewtonOptions exact = projected;
   exact.exact_hessian_below = 1e-2;
   const NewtonRun converged = run(m, projected);
