@@ -812,9 +812,8 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     }
     for (int ls = 0; ls < 30; ++ls, t *= 0.5) {
       double enew = try_step(t, cand);
-      if (options.exact_max_step) {
-        // Nothing to do: t started at min(1, 0.9 · the longest feasible step), see above.
-      } else if (ls == 0 && enew == kInf && options.feasible_bisection > 0) {
+      // (exact_max_step: t already started at min(1, 0.9 · the longest feasible step), above.)
+      if (!options.exact_max_step && ls == 0 && enew == kInf && options.feasible_bisection > 0) {
         // The full step flips a triangle (igea's final level: every step, a few spots). Find
         // the longest feasible step by bisection on feasibility alone (no energy evaluations)
         // and try 0.9 of it before halving from there.
@@ -861,11 +860,10 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     if (rel < options.exact_hessian_below) exact_phase = true;
     stale_run = fresh ? 0 : stale_run + 1;
     if (fresh) fresh_rel = rel;
-    const bool small = options.decrement_stop > 0.0
-                           ? rel < options.relative_tolerance &&
-                                 -slope < options.decrement_stop * options.relative_tolerance * ecur
-                           : rel < options.relative_tolerance &&
-                                 (t == 1.0 || -slope < options.relative_tolerance * ecur);
+    const double tol = options.relative_tolerance;
+    const bool small =
+        rel < tol && (options.decrement_stop > 0.0 ? -slope < options.decrement_stop * tol * ecur
+                                                   : t == 1.0 || -slope < tol * ecur);
     if (small) {
       // A stale step's small gain says little about what a fresh one would do, unless the
       // fresh step before it was already small.
