@@ -32,11 +32,15 @@ Mesh transformed(const Mesh& in, double scale, const Vec3& offset) {
   return out;
 }
 
-double efficiency(const Mesh& mesh, int effort = 0) {
+SphereParamOptions one_thread(int effort) {
   SphereParamOptions o;
   o.effort = effort;
   o.threads = 1;
-  return parametrize_sphere(mesh, o).stretch_efficiency;
+  return o;
+}
+
+double efficiency(const Mesh& mesh, int effort = 0) {
+  return parametrize_sphere(mesh, one_thread(effort)).stretch_efficiency;
 }
 
 Mesh ellipsoid() {
@@ -66,13 +70,6 @@ double expect_copies_agree(const Mesh& base, const SphereParamOptions& o, double
                 reference, tolerance)
         << base.name << " " << c.what;
   return reference;
-}
-
-SphereParamOptions one_thread(int effort) {
-  SphereParamOptions o;
-  o.effort = effort;
-  o.threads = 1;
-  return o;
 }
 
 TEST(ScaleInvariance, PowerOfTwoScalingIsBitExact) {

@@ -132,15 +132,16 @@ TEST(Stretch, ThinCapHasLargeStretch) {
   }
 }
 
-// A small to large positive spherical triangle near the random unit vector a.
-bool random_face(std::mt19937_64& rng, double size, Vec3 p[3], Vec3 s[3]) {
+// A random mesh triangle p and a spherical triangle s of the given size near a random unit
+// vector, oriented positively; false if it is not positive to `tolerance` (relative).
+bool random_face(std::mt19937_64& rng, double size, Vec3 p[3], Vec3 s[3], double tolerance = 1e-3) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 3; ++i) p[i] = Vec3(u(rng), u(rng), u(rng));
   s[0] = Vec3(u(rng), u(rng), u(rng)).normalized();
   s[1] = (s[0] + size * Vec3(u(rng), u(rng), u(rng))).normalized();
   s[2] = (s[0] + size * Vec3(u(rng), u(rng), u(rng))).normalized();
   if (!is_positive_spherical_triangle(s[0], s[1], s[2])) std::swap(s[1], s[2]);
-  return is_positive_spherical_triangle(s[0], s[1], s[2], 1e-3);
+  return is_positive_spherical_triangle(s[0], s[1], s[2], tolerance);
 }
 
 // The closed form is the limit of the paper's integration as its pieces shrink: Richardson
@@ -209,21 +210,16 @@ TEST(Stretch, ExactIntegralIsSmoothWhereThePiecesJump) {
 // where it was made is the adaptive quadrature, or a uniformly finer one where that subdivided.
 TEST(Stretch, PlannedAndPrecomputedEvaluationsMatchFaceStretch) {
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   StretchOptions o;
   o.integration = StretchIntegration::PaperPieces;
   o.max_piece_chord = 0.1;
   int unsubdivided = 0, subdivided = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const Vec3 p0(u(rng), u(rng), u(rng)), p1(u(rng), u(rng), u(rng)), p2(u(rng), u(rng), u(rng));
-    Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng)), c(u(rng), u(rng), u(rng));
-    a.normalize();
     // Small to large spherical triangles, so that 0 to max_subdivision_levels levels are used.
     const double size = std::pow(10.0, -2.0 + 2.0 * (trial % 10) / 9.0);
-    b = (a + size * b).normalized();
-    c = (a + size * c).normalized();
-    if (!is_positive_spherical_triangle(a, b, c)) std::swap(b, c);
-    if (!is_positive_spherical_triangle(a, b, c)) continue;
+    Vec3 p[3], s[3];
+    if (!random_face(rng, size, p, s, 1e-12)) continue;
+    const Vec3 &p0 = p[0], &p1 = p[1], &p2 = p[2], &a = s[0], &b = s[1], &c = s[2];
     const FaceStretch ref = face_stretch(p0, p1, p2, a, b, c, o);
     const detail::MeshTriangleData m = detail::mesh_triangle(p0, p1, p2);
     const FaceStretch pre = detail::face_stretch(m, a, b, c, o);
