@@ -370,6 +370,13 @@ SphereParamResult parametrize_with(
       // level converges to where scaled and translated copies agree to 1e-9 (the knight test in
       // tests/holes/test_scale_invariance.cpp), the chord-space one to 1e-4 only.
       go.chord_space_projection = options.effort < 5;
+      if (options.reproducible && ref.n_vertices() == n_total) {
+        // The final level's projected steps end linearly, leaving the copies' maps ~1e-5
+        // apart at efficiencies equal to 1e-7; exact-Hessian steps then converge
+        // quadratically to the minimum they share (maps within ~6e-7: docs/robustness.md,
+        // session 7).
+        go.polish = true;
+      }
       if (options.continuous_line_search) {
         go.exact_max_step = true;
         go.decrement_stop = 2.0;

@@ -1,5 +1,5 @@
 // Results must not depend on the input's units or placement (issue 6): a model scaled by 1e-6 or
-// 1e6, or translated by 1e6, should give the same stretch efficiency to 1e-6.
+// 1e6, or translated by 1e6, should give the same stretch efficiency and PSNR to 1e-6.
 //
 // Measured state (docs/robustness.md): scaling by a power of two is bit-exact (no absolute
 // epsilon anywhere in PM + parametrization); the progressive mesh is the same under any scale
@@ -8,7 +8,8 @@
 // differ by 2e-4-1e-3 there, because the unconverged levels let ulp-level differences grow until
 // a decision (healing order, line search) flips. The translation by 1e6 that broke session 1's
 // optimizer (0.031 instead of 0.272) is tested; effort 5 (KnightAgreesTo1e6AtEffort5),
-// SphereParamOptions::reproducible (Bunny7kAndCowReproducibleAgreeTo2e7) and continuous_line_search
+// SphereParamOptions::reproducible (Bunny7kAndCowReproducibleAgreeTo2e9, and the remesh PSNR in
+// KnightReproduciblePsnrAgreesTo1e6) and continuous_line_search
 // (KnightContinuousLineSearchAgreesTo1e7) are tested more tightly.
 #include <gtest/gtest.h>
 
@@ -134,18 +135,20 @@ TEST(ScaleInvariance, KnightDefaultEffortAgreesTo1e6) {
                       one_thread(SphereParamOptions{}.effort), 1e-6);
 }
 
-// SphereParamOptions::reproducible: the final level converged to 1e-9. At the default effort
-// bunny-7k's copies spread 1.3e-6 and the cow's 2.3e-4; reproducible ones agree to 2.8e-8 and
-// 6.4e-8 (measured; docs/robustness.md), with higher efficiencies (bunny-7k 0.70845 instead of
-// 0.70768, cow 0.43706 instead of 0.43603). Converging every level instead had sent one cow copy
-// into another minimum (0.4234, 1.4e-2 away).
-TEST(ScaleInvariance, Bunny7kAndCowReproducibleAgreeTo2e7) {
+// SphereParamOptions::reproducible: the final level's projected steps converged to a gain of
+// 1e-9, then polished by exact Newton steps to the minimum. At the default effort bunny-7k's
+// copies spread 1.3e-6 and the cow's 2.3e-4; reproducible ones agree to 8.6e-11 and 4.0e-10
+// (measured, 4 copies; before the polish 2.8e-8 and 6.4e-8, which the 2e-9 here rejects;
+// docs/robustness.md), with higher efficiencies (bunny-7k 0.70845 instead of 0.70768, cow
+// 0.43706 instead of 0.43603). Converging every level instead had sent one cow copy into
+// another minimum (0.4234, 1.4e-2 away).
+TEST(ScaleInvariance, Bunny7kAndCowReproducibleAgreeTo2e9) {
   GLOBE_REQUIRE_SHARED_MODELS();
   SphereParamOptions o = one_thread(SphereParamOptions{}.effort);
   o.reproducible = true;
   for (const char* name : {"bunny-7k.obj", "cow.obj"}) {
     const Mesh m = read_mesh(test::shared_models_dir() / name);
-    EXPECT_GT(expect_copies_agree(m, o, 2e-7), efficiency(m, SphereParamOptions{}.effort)) << name;
+    EXPECT_GT(expect_copies_agree(m, o, 2e-9), efficiency(m, SphereParamOptions{}.effort)) << name;
   }
 }
 
@@ -165,6 +168,25 @@ TEST(ScaleInvariance, KnightContinuousLineSearchAgreesTo1e7) {
 
 namespace globe {
 namespace {
+
+// The whole pipeline, as issue 6 states it: the octahedral n = 128 remesh of the knight's copies,
+// each parametrized with `reproducible`, has the same PSNR to 1e-6 dB (measured: within 1.1e-7
+// dB, the translated copy furthest; without the polish the translated copy was 6.7e-3 dB off, and
+// at the default effort the copies spread 3.3e-3 dB).
+TEST(ScaleInvariance, KnightReproduciblePsnrAgreesTo1e6) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
+  SphereParamOptions po = one_thread(SphereParamOptions{}.effort);
+  po.reproducible = true;
+  auto psnr = [&](const Mesh& m) {
+    const auto param = parametrize_sphere(m, po);
+    return remesh_geometry_image(m, param.sphere_points, RemeshOptions{}).accuracy.psnr_db;
+  };
+  const double reference = psnr(knight);
+  ASSERT_GT(reference, 70.0);
+  for (const Case& c : kIssueCases)
+    EXPECT_NEAR(psnr(transformed(knight, c.scale, c.offset)), reference, 1e-6) << c.what;
+}
 
 // The remesh stage alone: with the same parametrization, scaling and translating the input must
 // not change PSNR (relative to the bounding-box diagonal) or the D→M stretch efficiency.

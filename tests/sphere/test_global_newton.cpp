@@ -110,8 +110,9 @@ TEST(GlobalNewton, ExactMaxStepKeepsAnEmbeddingAndReachesTheSameMinimum) {
 
 // Session 5 (docs/robustness.md): the projected Hessian converges only linearly, because each
 // face's clamped indefinite part cancels only in the sum; the exact end phase
-// (exact_hessian_below: the unprojected assembled Hessian + ‖g‖·I, central mixed differences)
-// converges quadratically on a smooth problem and reaches at least as low an energy.
+// (exact_hessian_below: the unprojected assembled Hessian + 0.01‖g‖·I with the rotations
+// pinned, central mixed differences) converges quadratically on a smooth problem and reaches
+// at least as low an energy (session 7: 2.7e-4, 3e-7, 1e-12 above the minimum, then below it).
 TEST(GlobalNewton, ExactEndPhaseConvergesInFewerSteps) {
   const Mesh m = test::bent_ellipsoid(3);  // 642 vertices
   detail::GlobalNewtonOptions projected = serial(200, 1e-13);
@@ -129,6 +130,28 @@ TEST(GlobalNewton, ExactEndPhaseConvergesInFewerSteps) {
   EXPECT_GT(b.stats.exact_attempts, b.stats.exact_failures);
   EXPECT_LT(b.stats.energy_after, e_min * (1.0 + 1e-11));
   EXPECT_GT(a.stats.energy_after, e_min * (1.0 + 1e-9));
+}
+
+// polish (session 7): once the projected steps meet a loose stop rule (1e-4 here), exact steps
+// go on to a Newton decrement of 1e-14, i.e. to the minimum itself; without it the run stops
+// where the rule leaves it, ~1e-6 above.
+TEST(GlobalNewton, PolishGoesOnFromTheStopRuleToTheMinimum) {
+  const Mesh m = test::bent_ellipsoid(3);
+  const double e_min = run(m, serial(200, 1e-13)).stats.energy_after;
+  detail::GlobalNewtonOptions loose = serial(200, 1e-4);
+  detail::GlobalNewtonOptions polished = loose;
+  polished.polish = true;
+  const NewtonRun a = run(m, loose), b = run(m, polished);
+  std::printf("stop rule: %d steps, %.3e above; polished: %d steps (%d exact), %.3e\n",
+              a.stats.iterations, a.stats.energy_after / e_min - 1.0, b.stats.iterations,
+              b.stats.exact_attempts, b.stats.energy_after / e_min - 1.0);
+  EXPECT_GT(a.stats.energy_after, e_min * (1.0 + 1e-8));
+  EXPECT_GT(b.stats.exact_attempts, 0);
+  EXPECT_LT(b.stats.iterations, a.stats.iterations + 8);
+  EXPECT_NEAR(b.stats.energy_after, e_min, 1e-12 * e_min);
+  for (const Face& f : m.faces)
+    ASSERT_TRUE(
+        is_positive_spherical_triangle(b.sphere[f[0]], b.sphere[f[1]], b.sphere[f[2]], 0.0));
 }
 
 TEST(GlobalNewton, NestedDissectionIsThreadIndependent) {

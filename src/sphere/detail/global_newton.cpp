@@ -230,10 +230,16 @@ void assign_face_slots(Pattern& p, const std::vector<Face>& faces, Index nf,
 // H null: the gradient only (12 evaluations).
 bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
                            double weight, const StretchOptions& stretch, const FaceMetric* metric,
-                           Vec6& g, Mat6* H) {
+                           Vec6& g, Mat6* H, bool central_mixed = false) {
   const double c2 = std::min(
       {(s[1] - s[0]).squaredNorm(), (s[2] - s[1]).squaredNorm(), (s[0] - s[2]).squaredNorm()});
-  const double h = 1e-4 * std::sqrt(c2);
+  // central_mixed (the exact Hessian): mixed partials to O(h²) and a 10× shorter step. This
+  // path takes the caps (an angle near 180°), whose energy curves fast; with h = 1e-4 and
+  // one-sided mixed partials, one cap face of the cow (sin² of its smallest angle 0.006) made
+  // the assembled Hessian's curvature along the Newton step negative where the energy's is
+  // positive, so the steps near the minimum were cut to 1/4 and converged linearly; with these,
+  // quadratically (decrements 4e-8, 3e-10, 7e-12, 2e-14).
+  const double h = (central_mixed ? 1e-5 : 1e-4) * std::sqrt(c2);
   const MeshTriangleData mt = mesh_triangle(p[0], p[1], p[2]);
   const FaceStretchPlan plan = plan_face_stretch(mt, s[0], s[1], s[2], stretch, metric);
   auto eval = [&](const Vec6& x) {
@@ -262,7 +268,14 @@ bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], co
       x[l] = h;
       const double fpp = eval(x);
       if (!std::isfinite(fpp)) return false;
-      (*H)(k, l) = (*H)(l, k) = (fpp - fp[k] - fp[l] + f0) / (h * h);
+      if (central_mixed) {
+        const double fmm = eval(-x);
+        if (!std::isfinite(fmm)) return false;
+        (*H)(k, l) = (*H)(l, k) =
+            (fpp - fp[k] - fp[l] + 2.0 * f0 - fm[k] - fm[l] + fmm) / (2.0 * h * h);
+      } else {
+        (*H)(k, l) = (*H)(l, k) = (fpp - fp[k] - fp[l] + f0) / (h * h);
+      }
     }
   return true;
 }
@@ -538,7 +551,9 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
   if (n_free == 0 || !sys->analysed) return st;
   const int n_unknowns = 2 * n_free;
   SupernodalLLT& cholesky = sys->cholesky;
-  cholesky.cholmod().print = 1;  // "not positive definite" is an answer here, not a warning
+  // "Not positive definite" is an answer here (the exact Hessian), not an error to print; at
+  // print level 1 CHOLMOD still prints it as "CHOLMOD error", and the library never prints.
+  cholesky.cholmod().print = 0;
   Pattern& pattern = sys->pattern;
   assign_face_slots(pattern, faces, nf, var);
 
@@ -593,8 +608,8 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
   std::vector<Mat6> hess(std::min<Index>(nf, kChunk));
   // exact_hessian_below: the unprojected face Hessians, assembled into their own values.
   std::vector<Mat6> hess_exact;
-  std::vector<double> exact_values;
-  bool exact_phase = false;
+  std::vector<double> exact_values, exact_unshifted;
+  bool exact_phase = false, polishing = false, skip_exact = false;
   Eigen::VectorXd G(n_unknowns), D(n_unknowns);
   SpMat& H = pattern.matrix;
   double ecur = total(pr.sphere);
@@ -619,8 +634,30 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
       ecur = total_planned(pr.sphere);
       if (!std::isfinite(ecur)) break;
     }
+    const bool exact = fresh && exact_phase && !skip_exact;
+    skip_exact = false;
+    // The exact Hessian's three rotation directions have curvature O(‖g‖) of either sign
+    // (knight near its minimum: −1.3e-2 at ‖g‖ = 5e-3), which a shift small enough to keep
+    // Newton quadratic does not cover. Exact steps therefore fix the gauge: vertex gauge_a does
+    // not move and vertex gauge_b (the one closest to 90° from it) moves only towards or away
+    // from it, which leaves every map reachable up to a rotation (the energy does not change
+    // under rotations). Only when no vertex is fixed (fixed vertices already fix the gauge).
+    Index gauge_a = -1, gauge_b = -1;
+    if (exact && n_free == nv && nv >= 3) {
+      gauge_a = 0;
+      double best = 2.0;
+      for (Index v = 1; v < nv; ++v) {
+        const double c = std::abs(pr.sphere[v].dot(pr.sphere[0]));
+        if (c < best) best = c, gauge_b = v;
+      }
+    }
     if (fresh) {
       for (Index v = 0; v < nv; ++v) tangent_basis(pr.sphere[v], U[v], W[v]);
+      if (gauge_b >= 0) {
+        // U[gauge_b]: the direction a rotation about gauge_a moves it, pinned below.
+        U[gauge_b] = pr.sphere[gauge_a].cross(pr.sphere[gauge_b]).normalized();
+        W[gauge_b] = pr.sphere[gauge_b].cross(U[gauge_b]);
+      }
     } else {
       for (Index v = 0; v < nv; ++v) {
         const Vec3& q = pr.sphere[v];
@@ -635,7 +672,6 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     double* values = H.valuePtr();
     const int* outer = H.outerIndexPtr();
     if (fresh) std::fill(values, values + H.nonZeros(), 0.0);
-    const bool exact = fresh && exact_phase;
     if (exact) {
       hess_exact.resize(hess.size());
       exact_values.assign(static_cast<std::size_t>(H.nonZeros()), 0.0);
@@ -664,7 +700,8 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
           if (fresh && chord_projection) hf = Hf;  // already projected
           if (!fresh || chord_projection) return;
         } else {
-          ok = face_derivatives_full(p, s, u, w, pr.face_weight[f], stretch, metric(f), g, hp);
+          ok = face_derivatives_full(p, s, u, w, pr.face_weight[f], stretch, metric(f), g, hp,
+                                     exact);
         }
         if (!ok) {
           gf.setZero();
@@ -728,16 +765,29 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
       // (Levenberg-Marquardt with μ ∝ ‖g‖ keeps Newton's quadratic rate near a minimum, and
       // covers the three global rotations, whose curvature is O(‖g‖)). Where it is not
       // positive definite, the projected one.
-      const double mu = options.exact_shift * G.norm();
+      // (exact_values holds the projected values after the swap, for the fallback.)
       std::swap_ranges(values, values + H.nonZeros(), exact_values.data());
-      for (int i = 0; i < n_unknowns; ++i) {
-        double& d = values[pattern.diagonal_slot[i]];
-        d += mu + 1e-12 * std::abs(d);
+      exact_unshifted.assign(values, values + H.nonZeros());
+      double dmax = 1e-300;
+      for (int i = 0; i < n_unknowns; ++i) dmax = std::max(dmax, values[pattern.diagonal_slot[i]]);
+      double mu = options.exact_shift * G.norm();
+      for (int raise = 0; raise <= options.exact_shift_raises && !exact_step; ++raise, mu *= 10.0) {
+        if (raise > 0) std::copy(exact_unshifted.begin(), exact_unshifted.end(), values);
+        for (int i = 0; i < n_unknowns; ++i) {
+          double& d = values[pattern.diagonal_slot[i]];
+          d += mu + 1e-12 * std::abs(d);
+        }
+        if (gauge_b >= 0) {
+          const double pin = 1e4 * dmax;
+          values[pattern.diagonal_slot[2 * var[gauge_a]]] += pin;
+          values[pattern.diagonal_slot[2 * var[gauge_a] + 1]] += pin;
+          values[pattern.diagonal_slot[2 * var[gauge_b]]] += pin;
+        }
+        cholesky.factorize(H);
+        ++st.factorizations;
+        ++st.exact_attempts;
+        exact_step = cholesky.info() == Eigen::Success;
       }
-      cholesky.factorize(H);
-      ++st.factorizations;
-      ++st.exact_attempts;
-      exact_step = cholesky.info() == Eigen::Success;
       if (!exact_step) {
         ++st.exact_failures;
         std::copy(exact_values.begin(), exact_values.end(), values);
@@ -851,6 +901,10 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     // linearization, usually goes on (measured: cow x 1e6 stopped at a decrement of 1.4 % and
     // efficiency 0.411 instead of 0.436).
     if (!accepted) {
+      if (exact_step) {
+        skip_exact = true;  // retry this point with the projected Hessian
+        continue;
+      }
       if (fresh) break;
       need_fresh = true;  // the stale direction failed: retry with a fresh factor
       continue;
@@ -861,9 +915,19 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     stale_run = fresh ? 0 : stale_run + 1;
     if (fresh) fresh_rel = rel;
     const double tol = options.relative_tolerance;
-    const bool small =
-        rel < tol && (options.decrement_stop > 0.0 ? -slope < options.decrement_stop * tol * ecur
-                                                   : t == 1.0 || -slope < tol * ecur);
+    // While polishing, a projected step (the exact Hessian was not positive definite there)
+    // stops only on a gain below polish_tolerance: it is on its way to where exact steps work.
+    const bool small = polishing ? (exact_step ? -slope < options.polish_decrement * ecur
+                                               : rel < options.polish_tolerance)
+                                 : rel < tol && (options.decrement_stop > 0.0
+                                                     ? -slope < options.decrement_stop * tol * ecur
+                                                     : t == 1.0 || -slope < tol * ecur);
+    if (small && options.polish && !polishing) {
+      // The projected steps' end: from here on exact steps, until their decrement is tiny.
+      polishing = exact_phase = need_fresh = true;
+      prev_rel = rel;
+      continue;
+    }
     if (small) {
       // A stale step's small gain says little about what a fresh one would do, unless the
       // fresh step before it was already small.

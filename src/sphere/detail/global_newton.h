@@ -73,8 +73,22 @@ struct GlobalNewtonOptions {
   /// projected Hessian drops each face's indefinite part, which cancels only in the sum, so
   /// with it alone Newton converges linearly (docs/robustness.md, session 5).
   double exact_hessian_below = 0.0;
-  /// Levenberg-Marquardt shift of the exact Hessian, in units of the gradient's norm.
-  double exact_shift = 1.0;
+  /// Levenberg-Marquardt shift of the exact Hessian, in units of the gradient's norm (the
+  /// rotations are pinned, so the shift need not cover them and can be small enough to keep
+  /// Newton quadratic). Where the shifted Hessian is not positive definite, the shift is raised
+  /// by 10× up to exact_shift_raises times before the step falls back to the projected Hessian.
+  double exact_shift = 0.01;
+  int exact_shift_raises = 2;
+  /// Polish: once the projected steps meet the stop rule, go on with exact-Hessian steps
+  /// (exact_hessian_below's, from then on) until the relative Newton decrement of an exact
+  /// step is below polish_decrement — Newton's quadratic end, which pins the minimum to ~1e-8
+  /// where the projected steps' linear end leaves it ~1e-5 loose (docs/robustness.md, session
+  /// 7). Steps count against max_iterations.
+  bool polish = false;
+  double polish_decrement = 1e-14;
+  /// ... and while polishing, a projected step (where the exact Hessian is not positive
+  /// definite) stops only when it gains less than this fraction.
+  double polish_tolerance = 1e-10;
   /// After an accepted full step, try 2, 4, 8 times as long while the energy keeps falling.
   bool extrapolate = true;
   /// When the full step flips a triangle: bisection steps on feasibility alone for the longest
