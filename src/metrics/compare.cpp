@@ -55,22 +55,26 @@ class DistancePass {
  public:
   DistancePass(const Mesh& x, const TriangleBvh& tree_y, const CompareOptions& options)
       : x_(x), tree_(tree_y), options_(options) {
-    // Per-face sample counts by cumulative rounding of the area share: exact total, stratified.
+    // Face f has the real share s_f = n A_f / A of the n samples: ⌈s_f⌉ samples, all of weight
+    // 1 but the last, which weighs what is left (s_f − ⌊s_f⌋). Stratified, and a continuous
+    // function of the geometry: a face whose share grows past an integer gains a sample of
+    // weight ~0. Integer counts (cumulative rounding) moved a sample between faces whenever an
+    // area changed in the last bits: the same remesh, its vertices moved by 1e-9, changed
+    // rms_b_to_a by 1.2e-5 (knight octa n = 128; PSNR 5.5e-5 dB; issue 6). Costs at most one
+    // sample per face more (≤ n + #F).
     const Index nf = x.n_faces();
-    std::vector<double> area(nf);
+    share_.assign(nf, 0.0);
     double total = 0.0;
-    for (Index f = 0; f < nf; ++f) total += (area[f] = face_area(x, f));
+    for (Index f = 0; f < nf; ++f) total += (share_[f] = face_area(x, f));
     if (!(total > 0.0))
       throw_invalid_input("compare: mesh '" + x.name + "' has no face of positive area");
     first_.assign(nf + 1, 0);  // first sample index of each face
-    double cum = 0.0;
     const auto n = static_cast<double>(options.samples);
     for (Index f = 0; f < nf; ++f) {
-      cum += area[f];
-      first_[f + 1] = std::min<std::int64_t>(
-          options.samples, static_cast<std::int64_t>(std::floor(n * cum / total)));
+      share_[f] *= n / total;
+      weight_ += share_[f];
+      first_[f + 1] = first_[f] + static_cast<std::int64_t>(std::ceil(share_[f]));
     }
-    first_[nf] = options.samples;
     constexpr std::int64_t kBlockSamples = 4096;
     block_begin_.push_back(0);
     for (Index f = 0; f < nf; ++f)
@@ -107,8 +111,9 @@ class DistancePass {
         const ClosestPoint cp = tree_.closest_point(a + r1 * e1 + r2 * e2, hint);
         hint = cp.slot;
         const double d = std::sqrt(cp.squared_distance);
-        sq += cp.squared_distance;
-        sum += d;
+        const double w = std::min(1.0, share_[f] - static_cast<double>(k));
+        sq += w * cp.squared_distance;
+        sum += w * d;
         mx = std::max(mx, d);
       }
     }
@@ -125,9 +130,9 @@ class DistancePass {
       mx = std::max(mx, block_max_[b]);
     }
     SurfaceDistance out;
-    out.samples = options_.samples;
-    out.rms = std::sqrt(sq / static_cast<double>(options_.samples));
-    out.mean = sum / static_cast<double>(options_.samples);
+    out.samples = first_.back();
+    out.rms = std::sqrt(sq / weight_);
+    out.mean = sum / weight_;
     out.max = mx;
     return out;
   }
@@ -136,6 +141,8 @@ class DistancePass {
   const Mesh& x_;
   const TriangleBvh& tree_;
   const CompareOptions& options_;
+  std::vector<double> share_;  // n A_f / A: face f's (real) share of the samples
+  double weight_ = 0.0;        // their sum (n up to rounding)
   std::vector<std::int64_t> first_;
   std::vector<Index> block_begin_;
   std::vector<double> block_sq_, block_sum_, block_max_;

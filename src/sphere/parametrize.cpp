@@ -70,6 +70,8 @@ constexpr std::size_t kMaxBatch = 1024;
 // SphereParamOptions::reproducible: Newton steps (at most) of the final level, converged to a gain
 // of 1e-9 (dinosaur-4k needs 450-540 in all; 300 left its copies 3e-5 apart).
 constexpr int kReproducibleFinalSteps = 1000;
+// ... whose steps try the exact Hessian once a step gains less than this fraction.
+constexpr double kReproducibleExactBelow = 1e-6;
 
 Schedule effective_schedule(const SphereParamOptions& options) {
   Schedule sch = schedule_for(options.effort);
@@ -372,9 +374,12 @@ SphereParamResult parametrize_with(
       go.chord_space_projection = options.effort < 5;
       if (options.reproducible && ref.n_vertices() == n_total) {
         // The final level's projected steps end linearly, leaving the copies' maps ~1e-5
-        // apart at efficiencies equal to 1e-7; exact-Hessian steps then converge
-        // quadratically to the minimum they share (maps within ~6e-7: docs/robustness.md,
-        // session 7).
+        // apart at efficiencies equal to 1e-7. Exact-Hessian steps from a gain of 1e-6 on,
+        // polished to a decrement of 1e-14, converge quadratically to the minimum the copies
+        // share: maps within 1e-7, efficiencies within 5e-11, at 2-4× less CPU than the
+        // projected steps to 1e-9 (docs/robustness.md, session 7). From 1e-5 on, one
+        // dinosaur-4k copy ended in another minimum; 1e-7 and 1e-9 give the same as 1e-6.
+        go.exact_hessian_below = kReproducibleExactBelow;
         go.polish = true;
       }
       if (options.continuous_line_search) {

@@ -26,8 +26,26 @@ TEST(Compare, IdenticalMeshesHaveZeroDistanceAndHugePsnr) {
   EXPECT_LT(r.rms_symmetric, 1e-12);
   EXPECT_LT(r.hausdorff, 1e-12);
   EXPECT_GT(r.psnr_db, 200.0);  // only rounding error is left
-  EXPECT_EQ(r.samples, 20000);
+  EXPECT_EQ(r.samples, 20000);  // the budget (each side draws ≤ 20000 + #F)
   EXPECT_NEAR(r.bbox_diagonal, bbox_diagonal(m), 1e-15);
+}
+
+// Each face weighs exactly its area share (issue 6: the statistics must be continuous in the
+// geometry, or a translated input's PSNR differs). A: a triangle on the plane B and an equal one
+// 1 above it; 3 samples give each a share of 1.5, so the mean squared distance is 1.5 / 3. Integer
+// counts by cumulative rounding drew 1 and 2 samples instead: 2/3.
+TEST(Compare, EachFaceWeighsItsAreaShare) {
+  Mesh a;
+  a.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0),
+                 Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(0, 1, 1)};
+  a.faces = {Face{0, 1, 2}, Face{3, 4, 5}};
+  Mesh b;
+  b.positions = {Vec3(-5, -5, 0), Vec3(5, -5, 0), Vec3(5, 5, 0), Vec3(-5, 5, 0)};
+  b.faces = {Face{0, 1, 2}, Face{0, 2, 3}};
+  const SurfaceDistance d = surface_distance(a, b, {.samples = 3});
+  EXPECT_NEAR(d.rms, std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(d.mean, 0.5, 1e-12);
+  EXPECT_EQ(d.samples, 4);  // 2 per face, the second of each weighing 1/2
 }
 
 TEST(Compare, OffsetTriangleIsAtExactlyTheOffsetDistance) {

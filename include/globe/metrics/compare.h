@@ -16,8 +16,9 @@
 namespace globe {
 
 struct CompareOptions {
-  /// Samples drawn on each surface (≥ 1). Face f receives its area share of them (cumulative
-  /// rounding, so the total is exact); 10^6 gives PSNR to about ±0.01 dB on Table 3 models
+  /// Samples drawn on each surface (≥ 1). Face f receives its area share s_f of them as ⌈s_f⌉
+  /// samples, the last one weighted by s_f − ⌊s_f⌋ (so the statistics are continuous in the
+  /// geometry; at most #F samples more); 10^6 gives PSNR to about ±0.01 dB on Table 3 models
   /// (bunny vs its octa n = 128 remesh: ±0.01 dB over seeds, 0.03 dB lower mean at 10^5).
   std::int64_t samples = 1'000'000;
   /// Seed of the per-face random streams (same seed → same samples and same numbers).
@@ -29,7 +30,7 @@ struct SurfaceDistance {
   double rms = 0.0;          ///< sqrt(mean squared distance) over the samples
   double mean = 0.0;         ///< mean distance
   double max = 0.0;          ///< largest sampled distance (one-sided Hausdorff estimate)
-  std::int64_t samples = 0;  ///< number of samples actually drawn on X
+  std::int64_t samples = 0;  ///< number of samples actually drawn on X (≤ options.samples + #F)
 };
 
 struct CompareResult {

@@ -315,7 +315,10 @@ bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3],
     return weight * face_stretch_planned(mt, q0, q1, q2, stretch, nullptr, plan).energy;
   };
   double d[3];
-  for (int m = 0; m < 3; ++m) d[m] = 2e-4 * std::sqrt(cmin * c[m]);
+  // The exact Hessian's (central_mixed) differences use a 10× shorter step: its polish goes to
+  // where the gradient's O(d²) error matters (cow, 4 copies: maps within 1e-7 instead of 7e-7),
+  // while the Hessian's rounding error, ε / d² relative, stays ~2.5e-7.
+  for (int m = 0; m < 3; ++m) d[m] = (central_mixed ? 2e-5 : 2e-4) * std::sqrt(cmin * c[m]);
   auto at = [&](double a, double b, double e) {
     return energy(c[0] + a * d[0], c[1] + b * d[1], c[2] + e * d[2]);
   };
@@ -610,6 +613,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
   std::vector<Mat6> hess_exact;
   std::vector<double> exact_values, exact_unshifted;
   bool exact_phase = false, polishing = false, skip_exact = false;
+  int rounding_level_steps = 0;
   Eigen::VectorXd G(n_unknowns), D(n_unknowns);
   SpMat& H = pattern.matrix;
   double ecur = total(pr.sphere);
@@ -877,7 +881,14 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
           enew = try_step(t, cand);
         }
       }
-      if (!(enew <= ecur + 1e-4 * t * slope)) continue;  // Armijo
+      // At a decrement below polish_decrement the gain (about half of it) is at the energy's
+      // rounding level, so Armijo cannot see it: a full exact step is then taken unless it
+      // visibly raises the energy (Newton's local convergence does the rest).
+      const bool at_rounding_level =
+          polishing && exact_step && t == 1.0 && -slope < options.polish_decrement * ecur;
+      if (!(enew <= ecur + 1e-4 * t * slope) &&
+          !(at_rounding_level && enew <= ecur * (1.0 + 1e-14)))
+        continue;  // Armijo
       // A full step that was accepted: the clamped Hessians overestimate the curvature, so a
       // longer step often does better still (measured: fewer steps per level).
       for (double tx = 2.0 * t; t == 1.0 && options.extrapolate && !exact_step && tx <= 8.0;
@@ -917,7 +928,9 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     const double tol = options.relative_tolerance;
     // While polishing, a projected step (the exact Hessian was not positive definite there)
     // stops only on a gain below polish_tolerance: it is on its way to where exact steps work.
-    const bool small = polishing ? (exact_step ? -slope < options.polish_decrement * ecur
+    const bool rounding_level = polishing && exact_step && -slope < options.polish_decrement * ecur;
+    if (rounding_level) ++rounding_level_steps;
+    const bool small = polishing ? (exact_step ? rounding_level_steps > options.polish_extra_steps
                                                : rel < options.polish_tolerance)
                                  : rel < tol && (options.decrement_stop > 0.0
                                                      ? -slope < options.decrement_stop * tol * ecur

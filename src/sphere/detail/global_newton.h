@@ -89,6 +89,10 @@ struct GlobalNewtonOptions {
   /// ... and while polishing, a projected step (where the exact Hessian is not positive
   /// definite) stops only when it gains less than this fraction.
   double polish_tolerance = 1e-10;
+  /// Exact steps taken after the decrement fell below polish_decrement (their gains are below
+  /// the energy's rounding, so they are accepted unless they visibly raise it): each squares
+  /// the distance to the minimum once more.
+  int polish_extra_steps = 2;
   /// After an accepted full step, try 2, 4, 8 times as long while the energy keeps falling.
   bool extrapolate = true;
   /// When the full step flips a triangle: bisection steps on feasibility alone for the longest
