@@ -203,8 +203,9 @@ void register_param_command(CLI::App& app) {
   sub->add_option("--effort", args->effort, "Time/quality trade-off 0..5 (default 2)")
       ->check(CLI::Range(0, 5));
   sub->add_flag("--reproducible", args->reproducible,
-                "Converge the final level to 1e-9, so scaled/translated copies "
-                "agree to 1e-7 (6-25x the time; docs/robustness.md)");
+                "Converge the final level to its minimum, so scaled/translated copies "
+                "agree to 1e-10 in efficiency, 1e-6 dB in PSNR (2.5-6x the time; "
+                "docs/robustness.md)");
   sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--seed", args->seed, "Random seed (results are deterministic for a seed)");

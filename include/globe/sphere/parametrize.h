@@ -83,11 +83,13 @@ struct SphereParamOptions {
   /// by default: at the default tolerances it changes nothing measurable but the trajectory
   /// (docs/robustness.md).
   bool smooth_line_search = false;
-  /// Issue 6's scale/position invariance (docs/robustness.md): the final level converged to a
-  /// relative gain of 1e-9 (at most 1000 Newton steps; explicit overrides still win), the
-  /// coarser levels as the effort has them (plus the smooth line search for PaperPieces).
-  /// Measured at effort 2 under ×1e-6, ×1e6 and translations by 1e6: knight agrees to 3.2e-9,
-  /// bunny-7k to 2.8e-8, cow to 6.4e-8, dinosaur-4k to 9.9e-8; costs 6–25× the CPU time.
+  /// Issue 6's scale/position invariance (docs/robustness.md): the final level converged to its
+  /// minimum — exact-Hessian Newton steps (rotations pinned) once a step gains < 1e-6, until the
+  /// Newton decrement is at the energy's rounding level (at most 1000 steps; explicit overrides
+  /// still win) — the coarser levels as the effort has them (plus the smooth line search for
+  /// PaperPieces). Measured at effort 2 under ×1e-6, ×1e6 and translations by 1e6 (session 7):
+  /// efficiencies agree to 1e-11 (knight) … 8e-11 (bunny-7k), the octahedral n = 128 remeshes'
+  /// PSNR to 9e-9 (knight) … 9e-7 dB (cow); costs 2.5–6× the default's time (bunny 18.9 s).
   bool reproducible = false;
   /// Removes decisions of the all-vertex Newton steps that flip between scaled copies
   /// (docs/robustness.md, session 6): the first step tried is min(1, 0.9 × the exact longest
