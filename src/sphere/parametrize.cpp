@@ -67,8 +67,9 @@ constexpr double kHealCapFactor = 10.0;
 // before their queued vertex visits run (see the insertion loop).
 constexpr std::size_t kBatchDivisor = 64;
 constexpr std::size_t kMaxBatch = 1024;
-// SphereParamOptions::reproducible: Newton steps (at most) of the final level, converged to a gain
-// of 1e-9 (dinosaur-4k needs 450-540 in all; 300 left its copies 3e-5 apart).
+// SphereParamOptions::reproducible: Newton steps (at most) of the final level, converged to its
+// minimum (dinosaur-4k takes 140-190 in all; with projected steps alone 450-540, and a cap of 300
+// left its copies 3e-5 apart).
 constexpr int kReproducibleFinalSteps = 1000;
 // ... whose steps try the exact Hessian once a step gains less than this fraction.
 constexpr double kReproducibleExactBelow = 1e-6;

@@ -765,11 +765,11 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     Stopwatch solve_watch;
     bool exact_step = false;
     if (exact) {
-      // The energy's own Hessian (the sum of the unprojected face Hessians) plus ‖g‖·I
-      // (Levenberg-Marquardt with μ ∝ ‖g‖ keeps Newton's quadratic rate near a minimum, and
-      // covers the three global rotations, whose curvature is O(‖g‖)). Where it is not
-      // positive definite, the projected one.
-      // (exact_values holds the projected values after the swap, for the fallback.)
+      // The energy's own Hessian (the sum of the unprojected face Hessians) plus μ·I with the
+      // gauge pinned (Levenberg-Marquardt with μ = exact_shift·‖g‖ keeps Newton's quadratic
+      // rate near a minimum), μ raised 10× at a time where that is not positive definite, and
+      // the projected Hessian where it still is not. (exact_values holds the projected values
+      // after the swap, for that fallback.)
       std::swap_ranges(values, values + H.nonZeros(), exact_values.data());
       exact_unshifted.assign(values, values + H.nonZeros());
       double dmax = 1e-300;
