@@ -189,22 +189,28 @@ TEST(ScaleInvariance, KnightReproduciblePsnrAgreesTo1e6) {
     EXPECT_NEAR(psnr(transformed(knight, c.scale, c.offset)), reference, 1e-6) << c.what;
 }
 
+// The knight (../shared/models) and its effort-0 parametrization, for the remesh-stage tests.
+struct ParametrizedMesh {
+  Mesh mesh;
+  std::vector<Vec3> sphere;
+};
+ParametrizedMesh knight_at_effort_0() {
+  Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
+  std::vector<Vec3> sphere = parametrize_sphere(knight, one_thread(0)).sphere_points;
+  return {std::move(knight), std::move(sphere)};
+}
+
 // The remesh stage alone: with the same parametrization, scaling and translating the input must
 // not change PSNR (relative to the bounding-box diagonal) or the D→M stretch efficiency.
 TEST(ScaleInvariance, RemeshPsnrIsInvariantForAFixedParametrization) {
   GLOBE_REQUIRE_SHARED_MODELS();
-  const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
-  SphereParamOptions po;
-  po.effort = 0;
-  po.threads = 1;
-  const auto param = parametrize_sphere(knight, po);
+  const auto [knight, sphere] = knight_at_effort_0();
   RemeshOptions ro;
   ro.n = 32;
-  const auto reference = remesh_geometry_image(knight, param.sphere_points, ro);
+  const auto reference = remesh_geometry_image(knight, sphere, ro);
   ASSERT_GT(reference.accuracy.psnr_db, 20.0);
   for (const Case& c : kIssueCases) {
-    const auto r =
-        remesh_geometry_image(transformed(knight, c.scale, c.offset), param.sphere_points, ro);
+    const auto r = remesh_geometry_image(transformed(knight, c.scale, c.offset), sphere, ro);
     EXPECT_NEAR(r.accuracy.psnr_db, reference.accuracy.psnr_db, 1e-6) << c.what;
     EXPECT_NEAR(r.stretch_dm.efficiency, reference.stretch_dm.efficiency, 1e-6) << c.what;
   }
@@ -216,18 +222,14 @@ TEST(ScaleInvariance, RemeshPsnrIsInvariantForAFixedParametrization) {
 // between faces: 3.7e-4 dB here, and 5.5e-5 dB for two copies' maps 3.4e-9 apart.
 TEST(ScaleInvariance, RemeshPsnrIsContinuousInTheParametrization) {
   GLOBE_REQUIRE_SHARED_MODELS();
-  const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
-  SphereParamOptions po;
-  po.effort = 0;
-  po.threads = 1;
-  const auto param = parametrize_sphere(knight, po);
-  std::vector<Vec3> moved = param.sphere_points;
+  const auto [knight, sphere] = knight_at_effort_0();
+  std::vector<Vec3> moved = sphere;
   for (std::size_t v = 0; v < moved.size(); ++v) {
     const double k = static_cast<double>(v);
     moved[v] =
         (moved[v] + 1e-7 * Vec3(std::sin(k), std::cos(3.0 * k), std::sin(7.0 * k))).normalized();
   }
-  const double a = remesh_geometry_image(knight, param.sphere_points, {}).accuracy.psnr_db;
+  const double a = remesh_geometry_image(knight, sphere, {}).accuracy.psnr_db;
   const double b = remesh_geometry_image(knight, moved, {}).accuracy.psnr_db;
   std::printf("PSNR %.10f, moved map %.10f\n", a, b);
   EXPECT_NEAR(a, b, 2e-5);
