@@ -204,8 +204,8 @@ void register_param_command(CLI::App& app) {
       ->check(CLI::Range(0, 5));
   sub->add_flag("--reproducible", args->reproducible,
                 "Converge the final level to its minimum, so scaled/translated copies "
-                "agree to 1e-10 in efficiency, 1e-6 dB in PSNR (2.5-10x the time; "
-                "docs/robustness.md)");
+                "agree far more closely (1e-10 in efficiency on most models measured; "
+                "2.5-10x the time; docs/robustness.md)");
   sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--seed", args->seed, "Random seed (results are deterministic for a seed)");
