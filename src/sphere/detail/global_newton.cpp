@@ -841,6 +841,10 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
       if (!feasible_step(t, out)) return kInf;
       return options.smooth_line_search ? total_planned(out.data()) : total(out.data());
     };
+    // While polishing: this exact step's decrement (its predicted gain's double) is below
+    // polish_decrement, i.e. at the energy's rounding level.
+    const bool at_rounding_level =
+        polishing && exact_step && -slope < options.polish_decrement * ecur;
     bool accepted = false;
     double rel = 0.0;
     double t = 1.0;
@@ -881,13 +885,10 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
           enew = try_step(t, cand);
         }
       }
-      // At a decrement below polish_decrement the gain (about half of it) is at the energy's
-      // rounding level, so Armijo cannot see it: a full exact step is then taken unless it
-      // visibly raises the energy (Newton's local convergence does the rest).
-      const bool at_rounding_level =
-          polishing && exact_step && t == 1.0 && -slope < options.polish_decrement * ecur;
+      // At the rounding level Armijo cannot see the gain: a full exact step is then taken
+      // unless it visibly raises the energy (Newton's local convergence does the rest).
       if (!(enew <= ecur + 1e-4 * t * slope) &&
-          !(at_rounding_level && enew <= ecur * (1.0 + 1e-14)))
+          !(at_rounding_level && t == 1.0 && enew <= ecur * (1.0 + 1e-14)))
         continue;  // Armijo
       // A full step that was accepted: the clamped Hessians overestimate the curvature, so a
       // longer step often does better still (measured: fewer steps per level).
@@ -928,8 +929,7 @@ GlobalNewtonStats global_newton(const GlobalNewtonProblem& pr, const StretchOpti
     const double tol = options.relative_tolerance;
     // While polishing, a projected step (the exact Hessian was not positive definite there)
     // stops only on a gain below polish_tolerance: it is on its way to where exact steps work.
-    const bool rounding_level = polishing && exact_step && -slope < options.polish_decrement * ecur;
-    if (rounding_level) ++rounding_level_steps;
+    if (at_rounding_level) ++rounding_level_steps;
     const bool small = polishing ? (exact_step ? rounding_level_steps > options.polish_extra_steps
                                                : rel < options.polish_tolerance)
                                  : rel < tol && (options.decrement_stop > 0.0
