@@ -71,7 +71,8 @@ foreach(src ${GLOBE_EXAMPLES})
   target_link_libraries(example_${name} PRIVATE globe::globe globe_warnings)
 endforeach()
 
-# Developer tools (tools/make_large_mesh: the 2M-face input of the large-mesh benchmark).
+# Developer tools (tools/make_large_mesh: the 2M-face input of the large-mesh benchmark;
+# tools/scale_spread: the efficiency of scaled and translated copies).
 add_subdirectory(tools)
 
 if(GLOBE_BUILD_TESTS)

@@ -136,6 +136,20 @@ TEST(ScaleInvariance, KnightDefaultEffortAgreesTo1e6) {
                       one_thread(SphereParamOptions{}.effort), 1e-6);
 }
 
+// One cap face of this copy had a corner 1.7e-4 from flipping (its chords 0.16-0.33), where the
+// face energy has a pole. The Newton gradient's finite-difference step of 1e-4 × the chord went a
+// tenth of the way there, and the gradient came out 1.6 % wrong. The final level then stopped
+// after 6 steps, because no step length lowered the energy along the predicted descent. That gave
+// efficiency 0.409 (session 8), against 0.434-0.437 for every other copy. The step is now also
+// short of the flip.
+TEST(ScaleInvariance, CowFarFromTheOriginIsNotStoppedByAWrongGradient) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  const Mesh cow = read_mesh(test::shared_models_dir() / "cow.obj");
+  EXPECT_GT(
+      efficiency(transformed(cow, 1.0, Vec3(-12345.678, 1.0, 2.0)), SphereParamOptions{}.effort),
+      0.43);
+}
+
 // SphereParamOptions::reproducible: the final level's projected steps run to a gain of 1e-6,
 // then exact Newton steps polish it to the minimum. At the default effort bunny-7k's copies spread
 // 2.6e-6; reproducible ones agree to 8.4e-11, and the spot's (data/) to 1.8e-11 (measured,
