@@ -204,8 +204,9 @@ void register_param_command(CLI::App& app) {
       ->check(CLI::Range(0, 5));
   sub->add_flag("--reproducible", args->reproducible,
                 "Converge the final level to its minimum, so scaled/translated copies "
-                "agree far more closely (1e-10 in efficiency on most models measured; "
-                "2.5-10x the time; docs/robustness.md)");
+                "that reach the same minimum agree to 1e-10 in efficiency (knight, bunny-7k, "
+                "spot; cow's and the horse's reach several; 2.5-10x the time; "
+                "docs/robustness.md)");
   sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--seed", args->seed, "Random seed (results are deterministic for a seed)");
