@@ -312,6 +312,14 @@ bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3],
   const double cross2 = (s[1] - s[0]).cross(s[2] - s[0]).squaredNorm();
   for (int m = 0; m < 3; ++m)  // sin² of the angle opposite edge m
     if (cross2 < 0.1 * c[(m + 1) % 3] * c[(m + 2) % 3]) return false;
+  // So are large faces near a great circle, whatever their angles: their energy has a pole
+  // within a chord step (face_derivatives_full's ℓ below a tenth of the shortest chord). One of
+  // the dinosaur's 16-vertex level (×7, energy 949) made a projected step that went uphill at
+  // every length and ended the level.
+  const double orient = s[0].dot(s[1].cross(s[2]));
+  const double arm =
+      std::max({s[0].cross(s[1]).norm(), s[1].cross(s[2]).norm(), s[2].cross(s[0]).norm()});
+  if (!(orient >= 0.1 * arm * std::sqrt(cmin))) return false;
   const MeshTriangleData mt = mesh_triangle(p[0], p[1], p[2]);
   const FaceStretchPlan plan = plan_face_stretch(mt, s[0], s[1], s[2], stretch);
   // Canonical positive triangle with squared chords (c01, c12, c20): q0 = e_x, q1 in the xy
