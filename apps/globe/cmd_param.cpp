@@ -205,7 +205,7 @@ void register_param_command(CLI::App& app) {
   sub->add_flag("--reproducible", args->reproducible,
                 "Converge the final level to its minimum, so scaled/translated copies "
                 "that reach the same minimum agree to 1e-10 in efficiency (knight, bunny-7k, "
-                "spot; cow's and the horse's reach several; 2.5-10x the time; "
+                "dinosaur-4k, spot; cow's and the horse's reach several; 2.5-10x the time; "
                 "docs/robustness.md)");
   sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);

@@ -88,9 +88,9 @@ struct SphereParamOptions {
   /// Newton decrement is at the energy's rounding level (at most 1000 steps; explicit overrides
   /// still win) — the coarser levels as the effort has them (plus the smooth line search for
   /// PaperPieces). Measured at effort 2 under ×1e-6, ×1e6 and translations by 1e6 (session 8):
-  /// where the copies reach one minimum their efficiencies agree to 1e-11 (knight, spot) …
-  /// 8e-11 (bunny-7k) and the octahedral n = 128 remeshes' PSNR to 1e-6 dB (knight); the
-  /// copies of the cow (three minima, 2.9e-4 apart), dinosaur-4k (two) and the horse reach
+  /// where the copies reach one minimum their efficiencies agree to 1e-11 (knight, spot,
+  /// dinosaur-4k) … 8e-11 (bunny-7k) and the octahedral n = 128 remeshes' PSNR to 1e-6 dB
+  /// (knight); the copies of the cow (three minima, 2.9e-4 apart) and the horse reach
   /// different nearby minima. Costs 2.5–10× the default's time (bunny 19 s, horse 134 s).
   bool reproducible = false;
   /// Removes decisions of the all-vertex Newton steps that flip between scaled copies
