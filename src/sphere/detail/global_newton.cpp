@@ -225,6 +225,16 @@ void assign_face_slots(Pattern& p, const std::vector<Face>& faces, Index nf,
   }
 }
 
+// ℓ = det[s0, s1, s2] / max |s_i × s_j|: about how far one corner of the spherical triangle moves
+// before the three lie on a great circle, where the face flips and its energy has a pole (the
+// gnomonic plane passes through the centre). Not positive for a triangle that is not positive.
+double flip_distance(const Vec3 s[3]) {
+  const double det = s[0].dot(s[1].cross(s[2]));
+  const double arm =
+      std::max({s[0].cross(s[1]).norm(), s[1].cross(s[2]).norm(), s[2].cross(s[0]).norm(), 1e-300});
+  return det / arm;
+}
+
 // Gradient and Hessian of one face's energy in the tangent coordinates x (q_i = normalize(s_i +
 // x_2i u_i + x_2i+1 w_i)) by central differences of the energy itself: 28 evaluations.
 // H null: the gradient only (12 evaluations).
@@ -239,18 +249,14 @@ bool face_derivatives_full(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], co
   // the assembled Hessian's curvature along the Newton step negative where the energy's is
   // positive, so the steps near the minimum were cut to 1/4 and converged linearly; with these,
   // quadratically (decrements 4e-8, 3e-10, 7e-12, 2e-14).
-  // The step is also short against ℓ = det[s0, s1, s2] / max |s_i × s_j|, about how far one
-  // corner moves before the three lie on a great circle: there the face flips and its energy
-  // has a pole (the gnomonic plane passes through the centre). On a cap ℓ is far shorter than a
-  // chord. A cow face with chords 0.16–0.33 had ℓ = 1.7e-4, so h = 1e-4 · chord went a tenth of
-  // the way to the pole; the gradient came out 1.6 % wrong in its large components, and the
-  // Newton step it predicted to gain 1.5 % of the energy raised it at every step length. That
-  // ended the final level of the cow translated by (-12345.678, 1, 2) after 6 steps, at
-  // efficiency 0.409 instead of 0.436.
-  const double det = s[0].dot(s[1].cross(s[2]));
-  const double arm =
-      std::max({s[0].cross(s[1]).norm(), s[1].cross(s[2]).norm(), s[2].cross(s[0]).norm(), 1e-300});
-  const double reach = det > 0.0 ? std::min(std::sqrt(c2), det / arm) : std::sqrt(c2);
+  // The step is also short against ℓ = flip_distance(s), the distance to the face's flip,
+  // where its energy has a pole. On a cap ℓ is far shorter than a chord. A cow face with chords
+  // 0.16–0.33 had ℓ = 1.7e-4, so h = 1e-4 · chord went a tenth of the way to the pole; the gradient
+  // came out 1.6 % wrong in its large components, and the Newton step it predicted to gain 1.5 % of
+  // the energy raised it at every step length. That ended the final level of the cow translated by
+  // (-12345.678, 1, 2) after 6 steps, at efficiency 0.409 instead of 0.436.
+  const double flip = flip_distance(s);
+  const double reach = flip > 0.0 ? std::min(std::sqrt(c2), flip) : std::sqrt(c2);
   const double h = central_mixed ? 1e-5 * std::min(std::sqrt(c2), 10.0 * reach) : 1e-4 * reach;
   const MeshTriangleData mt = mesh_triangle(p[0], p[1], p[2]);
   const FaceStretchPlan plan = plan_face_stretch(mt, s[0], s[1], s[2], stretch, metric);
@@ -313,13 +319,10 @@ bool face_derivatives_reduced(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3],
   for (int m = 0; m < 3; ++m)  // sin² of the angle opposite edge m
     if (cross2 < 0.1 * c[(m + 1) % 3] * c[(m + 2) % 3]) return false;
   // So are large faces near a great circle, whatever their angles: their energy has a pole
-  // within a chord step (face_derivatives_full's ℓ below a tenth of the shortest chord). One of
-  // the dinosaur's 16-vertex level (×7, energy 949) made a projected step that went uphill at
-  // every length and ended the level.
-  const double orient = s[0].dot(s[1].cross(s[2]));
-  const double arm =
-      std::max({s[0].cross(s[1]).norm(), s[1].cross(s[2]).norm(), s[2].cross(s[0]).norm()});
-  if (!(orient >= 0.1 * arm * std::sqrt(cmin))) return false;
+  // within a chord step (flip_distance below a tenth of the shortest chord). One of the
+  // dinosaur's 16-vertex level (×7, energy 949) made a projected step that went uphill at every
+  // length and ended the level.
+  if (!(flip_distance(s) >= 0.1 * std::sqrt(cmin))) return false;
   const MeshTriangleData mt = mesh_triangle(p[0], p[1], p[2]);
   const FaceStretchPlan plan = plan_face_stretch(mt, s[0], s[1], s[2], stretch);
   // Canonical positive triangle with squared chords (c01, c12, c20): q0 = e_x, q1 in the xy
