@@ -51,10 +51,14 @@ foreach(stage ${GLOBE_STAGES})
   foreach(dep ${GLOBE_DEPS_${stage}})
     target_link_libraries(globe_${stage} PUBLIC globe_${dep})
   endforeach()
-  target_compile_definitions(globe_${stage} PUBLIC GLOBE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    GLOBE_VERSION="${PROJECT_VERSION}")
+  target_compile_definitions(globe_${stage} PUBLIC GLOBE_VERSION="${PROJECT_VERSION}")
   target_link_libraries(globe INTERFACE globe_${stage})
 endforeach()
+
+# The optimized domain maps are read from the source tree (the one file that needs its path, so
+# that every other translation unit compiles to the same command line in any checkout).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/domain/domain_map.cpp PROPERTIES
+  COMPILE_DEFINITIONS GLOBE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # ---- the command-line tool
 file(GLOB GLOBE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/globe/*.cpp)

@@ -8,7 +8,8 @@ add_library(globe_test_support STATIC ${GLOBE_TEST_SUPPORT})
 target_include_directories(globe_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(globe_test_support PUBLIC globe_core GTest::gtest nlohmann_json::nlohmann_json
   PRIVATE globe_warnings)
-target_compile_definitions(globe_test_support PUBLIC
+# Paths are private to fixtures.cpp so that the other test files compile alike in any checkout.
+target_compile_definitions(globe_test_support PRIVATE
   GLOBE_SHARED_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/models"
   GLOBE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data"
   GLOBE_CLI="$<TARGET_FILE:globe_cli>")
@@ -32,6 +33,11 @@ foreach(dir ${GLOBE_TEST_STAGES})
   else()
     target_link_libraries(test_${stage} PRIVATE globe::globe)
     add_dependencies(test_${stage} globe_cli)
+  endif()
+  if(stage STREQUAL "robustness")
+    target_compile_definitions(test_${stage} PRIVATE GLOBE_CLI="$<TARGET_FILE:globe_cli>")
+  elseif(stage STREQUAL "mesh")
+    target_compile_definitions(test_${stage} PRIVATE GLOBE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
   gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${stage})
 endforeach()
