@@ -80,7 +80,7 @@ Schedule effective_schedule(const SphereParamOptions& options) {
     // Only the final level is converged: its minimum is a continuous function of the input
     // wherever the copies reach the same basin, which the unconverged coarse levels (as the
     // effort has them) did on every model measured, while converging those too sent one cow
-    // copy into another basin (docs/robustness.md, session 6).
+    // copy into another basin (docs/robustness.md, "Alternatives measured").
     sch.final_newton = kReproducibleFinalSteps;
     sch.final_tolerance = 1e-9;
   }
@@ -378,8 +378,8 @@ SphereParamResult parametrize_with(
         // apart at efficiencies equal to 1e-7. Exact-Hessian steps from a gain of 1e-6 on,
         // polished to a decrement of 1e-14, converge quadratically to the minimum the copies
         // share: maps within 1e-7, efficiencies within 5e-11, at 2-4× less CPU than the
-        // projected steps to 1e-9 (docs/robustness.md, session 7). From 1e-5 on, one
-        // dinosaur-4k copy ended in another minimum; 1e-7 and 1e-9 give the same as 1e-6.
+        // projected steps to 1e-9. Starting from 1e-5 sends one dinosaur-4k copy into another
+        // minimum; 1e-7 and 1e-9 give the same as 1e-6 (docs/robustness.md).
         go.exact_hessian_below = kReproducibleExactBelow;
         go.polish = true;
       }

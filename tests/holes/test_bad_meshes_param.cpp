@@ -131,8 +131,7 @@ TEST(HoleParam, FilledSixHoleSphereIsAnEmbedding) {
   expect_embedding(filled.mesh, r);
 }
 
-// The same on a shared model (one huge boundary). It took 392 s at 8d66031 on the shared 2-core
-// machine and was disabled; after the optimizer rewrite it takes 3.5 s (effort 0, 1 thread).
+// The same on a shared model (one huge boundary); a few seconds at effort 0, 1 thread.
 TEST(HoleParam, FilledCamelheadIsAnEmbedding) {
   GLOBE_REQUIRE_SHARED_MODELS();
   const Mesh open = read_mesh(test::shared_models_dir() / "with-holes" / "camelhead.obj");

@@ -1,5 +1,5 @@
 // The default hole weight (kDefaultHoleWeight, mesh/holes.h) keeps holes open disks on the sphere
-// (issue 6, session 3). With the paper's example weight 1e-6 the optimizer keeps each boundary's
+// (issue 6). With the paper's example weight 1e-6 the optimizer keeps each boundary's
 // length but folds the hole into a slit of near-zero spherical area; the geometry image then
 // samples both rims of the slit as neighbours and the remesh bridges the hole (demosthenes at the
 // default effort: 72.8 dB and 2 remesh loops for its 1 hole, 77.9 dB and 1 loop at 3e-2).

@@ -1,16 +1,13 @@
 // Results must not depend on the input's units or placement (issue 6): a model scaled by 1e-6 or
 // 1e6, or translated by 1e6, should give the same stretch efficiency and PSNR to 1e-6.
 //
-// Measured state (docs/robustness.md): scaling by a power of two is bit-exact (no absolute
-// epsilon anywhere in PM + parametrization); the progressive mesh is the same under any scale
-// or translation; at the default effort the knight's four copies agree to 2e-7
-// (KnightDefaultEffortAgreesTo1e6), but cow and dinosaur-4k still differ by 1e-3 there, because
-// the unconverged levels let ulp-level differences grow until a decision (healing order, line
-// search) flips, and the copies end in different minima. The translation by 1e6 that broke
-// session 1's optimizer (0.031 instead of 0.272) is tested; effort 5 (KnightAgreesTo1e6AtEffort5),
-// SphereParamOptions::reproducible (Bunny7kAndSpotReproducibleAgreeTo2e9, and the remesh PSNR in
-// KnightReproduciblePsnrAgreesTo1e6) and continuous_line_search
-// (Bunny7kContinuousLineSearchAgreesTo1e6) are tested more tightly.
+// Scaling by a power of two is bit-exact (no absolute epsilon anywhere in PM +
+// parametrization) and the progressive mesh is the same under any scale or translation. Beyond
+// that, copies agree only where they reach the same minimum: the unconverged levels let
+// ulp-level differences grow until a decision (healing order, line search) flips. So the tight
+// bounds are asserted where they hold (knight at the default effort and at effort 5,
+// `reproducible` on bunny-7k and spot, continuous_line_search on bunny-7k) and loose ones
+// elsewhere; per-model spreads are in docs/robustness.md.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -88,8 +85,8 @@ void expect_close_scaled(const Mesh& base, double tolerance) {
         << base.name << " scaled by " << scale;
 }
 
-// Loose bounds that catch gross scale bugs (measured at 8d66031: knight 1.4e-2 for 1e-6,
-// 1.3e-3 for 1e6; ellipsoid < 2e-3 for all four cases).
+// Loose bounds that catch gross scale bugs (today's optimizer is far inside them:
+// docs/robustness.md).
 TEST(ScaleInvariance, KnightScaledAgreesWithin5e2) {
   GLOBE_REQUIRE_SHARED_MODELS();
   expect_close_scaled(read_mesh(test::shared_models_dir() / "knight.obj"), 5e-2);
@@ -99,8 +96,8 @@ TEST(ScaleInvariance, EllipsoidAgreesWithin1e2) {
   expect_copies_agree(ellipsoid(), one_thread(0), 1e-2);
 }
 
-// Knight translated by (1e6, 1e6, 1e6): 0.031 instead of 0.272 with session 1's optimizer; since
-// the session-2 rewrite 0.3096 vs 0.3052 at effort 0 (docs/robustness.md).
+// Knight translated by (1e6, 1e6, 1e6) at effort 0: the rounding of the far coordinates must
+// stay a small perturbation (an early optimizer gave 0.031 instead of 0.272).
 TEST(ScaleInvariance, KnightTranslatedBy1e6AgreesWithin5e2) {
   GLOBE_REQUIRE_SHARED_MODELS();
   const Mesh knight = read_mesh(test::shared_models_dir() / "knight.obj");
@@ -127,9 +124,9 @@ TEST(ScaleInvariance, KnightAgreesTo1e6AtEffort5) {
   expect_copies_agree(read_mesh(test::shared_models_dir() / "knight.obj"), one_thread(5), 1e-6);
 }
 
-// Issue 6's requirement at the default effort, met on the knight since the stretch integral is
-// exact (session 6): 1.9e-7 (measured); with the paper's planar pieces, whose plans jump between
-// the copies, 8.5e-4.
+// Issue 6's requirement at the default effort, met on the knight because the stretch integral is
+// exact; with the paper's planar pieces, whose plans jump between the copies, it is not
+// (docs/robustness.md).
 TEST(ScaleInvariance, KnightDefaultEffortAgreesTo1e6) {
   GLOBE_REQUIRE_SHARED_MODELS();
   expect_copies_agree(read_mesh(test::shared_models_dir() / "knight.obj"),
@@ -139,9 +136,8 @@ TEST(ScaleInvariance, KnightDefaultEffortAgreesTo1e6) {
 // One cap face of this copy had a corner 1.7e-4 from flipping (its chords 0.16-0.33), where the
 // face energy has a pole. The Newton gradient's finite-difference step of 1e-4 × the chord went a
 // tenth of the way there, and the gradient came out 1.6 % wrong. The final level then stopped
-// after 6 steps, because no step length lowered the energy along the predicted descent. That gave
-// efficiency 0.409 (session 8), against 0.434-0.437 for every other copy. The step is now also
-// short of the flip.
+// after 6 steps, because no step length lowered the energy along the predicted descent (0.409,
+// against 0.434-0.437 for every other copy). The step is now also short of the flip.
 TEST(ScaleInvariance, CowFarFromTheOriginIsNotStoppedByAWrongGradient) {
   GLOBE_REQUIRE_SHARED_MODELS();
   const Mesh cow = read_mesh(test::shared_models_dir() / "cow.obj");
@@ -151,13 +147,10 @@ TEST(ScaleInvariance, CowFarFromTheOriginIsNotStoppedByAWrongGradient) {
 }
 
 // SphereParamOptions::reproducible: the final level's projected steps run to a gain of 1e-6,
-// then exact Newton steps polish it to the minimum. At the default effort bunny-7k's copies spread
-// 2.6e-6; reproducible ones agree to 8.4e-11, and the spot's (data/) to 1.8e-11 (measured,
-// 4 copies; before the polish 2.8e-8 on bunny-7k, which the 2e-9 here rejects; docs/robustness.md),
-// with higher efficiencies (bunny-7k 0.70845 instead of 0.70746, spot 0.71940 instead of
-// 0.71921). Not every model's copies reach one minimum: the cow's reach three (0.436869,
-// 0.437113, 0.437156) since the gradients near a flip were corrected (session 8), and the
-// horse's never did.
+// then exact Newton steps polish it to the minimum. At the default effort bunny-7k's copies
+// spread ~1e-6; reproducible ones agree to ~1e-10 and the spot's (data/) to ~1e-11, with higher
+// efficiencies. 2e-9 rejects the projected steps without the polish. Not every model's copies
+// reach one minimum (cow, horse: docs/robustness.md), so these two are the ones tested.
 TEST(ScaleInvariance, Bunny7kAndSpotReproducibleAgreeTo2e9) {
   GLOBE_REQUIRE_SHARED_MODELS();
   SphereParamOptions o = one_thread(SphereParamOptions{}.effort);

@@ -84,7 +84,7 @@ TEST(GlobalNewton, OrderingsAndProjectionsReachTheSameMinimum) {
   EXPECT_NEAR(a.stats.energy_after, c.stats.energy_after, 1e-5 * a.stats.energy_after);
 }
 
-// Session 6 (docs/robustness.md): exact_max_step starts every line search at min(1, 0.9 × the
+// exact_max_step (docs/robustness.md) starts every line search at min(1, 0.9 × the
 // exact longest step keeping all triangles positive); with the decrement stop it keeps the map an
 // embedding and reaches the minimum the default line search reaches.
 TEST(GlobalNewton, ExactMaxStepKeepsAnEmbeddingAndReachesTheSameMinimum) {
@@ -108,11 +108,11 @@ TEST(GlobalNewton, ExactMaxStepKeepsAnEmbeddingAndReachesTheSameMinimum) {
   EXPECT_NEAR(a.stats.energy_after, b.stats.energy_after, 1e-6 * a.stats.energy_after);
 }
 
-// Session 5 (docs/robustness.md): the projected Hessian converges only linearly, because each
-// face's clamped indefinite part cancels only in the sum; the exact end phase
-// (exact_hessian_below: the unprojected assembled Hessian + 0.01‖g‖·I with the rotations
-// pinned, central mixed differences) converges quadratically on a smooth problem and reaches
-// at least as low an energy (session 7: 2.7e-4, 3e-7, 1e-12 above the minimum, then below it).
+// The projected Hessian converges only linearly, because each face's clamped indefinite part
+// cancels only in the sum (docs/robustness.md); the exact end phase (exact_hessian_below: the
+// unprojected assembled Hessian + 0.01‖g‖·I with the rotations pinned, central mixed
+// differences) converges quadratically on a smooth problem and reaches at least as low an
+// energy.
 TEST(GlobalNewton, ExactEndPhaseConvergesInFewerSteps) {
   const Mesh m = test::bent_ellipsoid(3);  // 642 vertices
   detail::GlobalNewtonOptions projected = serial(200, 1e-13);
@@ -132,7 +132,7 @@ TEST(GlobalNewton, ExactEndPhaseConvergesInFewerSteps) {
   EXPECT_GT(a.stats.energy_after, e_min * (1.0 + 1e-9));
 }
 
-// polish (session 7): once the projected steps meet a loose stop rule (1e-4 here), exact steps
+// polish: once the projected steps meet a loose stop rule (1e-4 here), exact steps
 // go on to a Newton decrement of 1e-14, i.e. to the minimum itself; without it the run stops
 // where the rule leaves it, ~1e-6 above.
 TEST(GlobalNewton, PolishGoesOnFromTheStopRuleToTheMinimum) {

@@ -29,7 +29,7 @@ struct DomainMetricFieldOptions {
   bool smooth = true;
   /// Add μ s sᵀ, μ = √det of the tangent part (its geometric-mean eigenvalue), so T is positive
   /// definite in 3D; the tangent-plane part (all the energy of tangent vectors) is unchanged.
-  /// The sphere optimizer (023f12a) freezes each face's metric at its spherical centroid between
+  /// The sphere optimizer freezes each face's metric at its spherical centroid between
   /// refreshes and applies it to chord edges that are not tangent there; with T s = 0 their normal
   /// component is discarded and the optimization degrades badly (cow, effort 2: the identity
   /// metric I − s sᵀ gives S → M 0.232 instead of 0.435; I gives 0.435). remesh_param_options

@@ -87,22 +87,20 @@ struct SphereParamOptions {
   /// minimum — exact-Hessian Newton steps (rotations pinned) once a step gains < 1e-6, until the
   /// Newton decrement is at the energy's rounding level (at most 1000 steps; explicit overrides
   /// still win) — the coarser levels as the effort has them (plus the smooth line search for
-  /// PaperPieces). Measured at effort 2 under ×1e-6, ×1e6 and translations by 1e6 (session 8):
-  /// where the copies reach one minimum their efficiencies agree to 1e-11 (knight, spot,
-  /// dinosaur-4k) … 8e-11 (bunny-7k) and the octahedral n = 128 remeshes' PSNR to 1e-6 dB
-  /// (knight); the copies of the cow (three minima, 2.9e-4 apart) and the horse reach
-  /// different nearby minima. Costs 2.5–10× the default's time (bunny 19 s, horse 134 s).
+  /// PaperPieces). Where scaled and translated copies reach one minimum, their efficiencies
+  /// agree to ~1e-11 and their remeshes' PSNR to 1e-6 dB; some models (cow, horse) have
+  /// several nearby minima that the copies split between. Costs 2.5–10× the default's time.
+  /// Per-model numbers: docs/robustness.md.
   bool reproducible = false;
   /// Removes decisions of the all-vertex Newton steps that flip between scaled copies
-  /// (docs/robustness.md, session 6): the first step tried is min(1, 0.9 × the exact longest
+  /// (docs/robustness.md): the first step tried is min(1, 0.9 × the exact longest
   /// step that keeps every triangle positive, from each face's orientation cubic) instead of
   /// "1 if feasible, else 0.9 × a 6-step feasibility bisection" (a 1/64 grid); a level stops on
   /// a small gain only when the Newton decrement is small too (< 2 × the tolerance; before, a
   /// full step's small gain sufficed); the healing pass compares with the mean density taken
-  /// with every face capped at 10 × the median. Off by default: at effort 2, 4 copies (×1e-6,
-  /// ×1e6, +1e6), threads 1: knight 1.7e-8 (default 1.9e-7), bunny-7k 4.1e-10 (1.3e-6), but cow
-  /// 6.1e-5 (2.3e-4) and dinosaur-4k 4.3e-4 (9.7e-4), and horse, gargoyle, armadillo and
-  /// dinosaur lose 1.3e-4–3.9e-4 of efficiency (bench/RESULTS-scale6.md); CPU +2–4 %.
+  /// with every face capped at 10 × the median. Off by default: it narrows the copies' spread
+  /// on some models but not all, and costs 1e-4–4e-4 of efficiency on others
+  /// (docs/robustness.md, "Alternatives measured").
   bool continuous_line_search = false;
   /// Levels with more vertices than this replace the all-vertex Newton steps by a one-vertex
   /// priority-queue relaxation (up to 4 visits per vertex): the sparse Cholesky grows like

@@ -71,7 +71,7 @@ struct GlobalNewtonOptions {
   /// the energy's own (unprojected) assembled Hessian plus exact_shift·‖g‖·I, and falls back
   /// to the projected one when that is not positive definite (0 = projected only). The
   /// projected Hessian drops each face's indefinite part, which cancels only in the sum, so
-  /// with it alone Newton converges linearly (docs/robustness.md, session 5).
+  /// with it alone Newton converges linearly (docs/robustness.md, "What reproducible does").
   double exact_hessian_below = 0.0;
   /// Levenberg-Marquardt shift of the exact Hessian, in units of the gradient's norm (the
   /// rotations are pinned, so the shift need not cover them and can be small enough to keep
@@ -82,8 +82,8 @@ struct GlobalNewtonOptions {
   /// Polish: once the projected steps meet the stop rule, go on with exact-Hessian steps
   /// (exact_hessian_below's, from then on) until the relative Newton decrement of an exact
   /// step is below polish_decrement — Newton's quadratic end, which pins the minimum to ~1e-8
-  /// where the projected steps' linear end leaves it ~1e-5 loose (docs/robustness.md, session
-  /// 7). Steps count against max_iterations.
+  /// where the projected steps' linear end leaves it ~1e-5 loose (docs/robustness.md). Steps
+  /// count against max_iterations.
   bool polish = false;
   double polish_decrement = 1e-14;
   /// ... and while polishing, a projected step (where the exact Hessian is not positive
