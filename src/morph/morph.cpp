@@ -28,6 +28,48 @@ nlohmann::json quaternion_json(const Eigen::Quaterniond& q) {
   return {q.w(), q.x(), q.y(), q.z()};
 }
 
+// Feature indices are given in the file's numbering; validation may drop unreferenced vertices
+// or re-orient faces, so translate them into the validated mesh's numbering.
+std::vector<FeaturePoint> renumber_features(const Mesh& raw, const PreparedMesh& prepared,
+                                            std::vector<FeaturePoint> features) {
+  std::vector<Index> vertex(raw.n_vertices(), -1), face(raw.n_faces(), -1);
+  for (size_t v = 0; v < prepared.vertex_map.size(); ++v) vertex[prepared.vertex_map[v]] = Index(v);
+  for (size_t f = 0; f < prepared.face_map.size(); ++f) face[prepared.face_map[f]] = Index(f);
+  for (size_t i = 0; i < features.size(); ++i) {
+    FeaturePoint& p = features[i];
+    const std::string what = raw.name + ": feature " + std::to_string(i) + ": ";
+    if (p.vertex >= 0) {
+      if (p.vertex >= raw.n_vertices())
+        throw_invalid_input(what + "vertex " + std::to_string(p.vertex) +
+                            " is out of range (the mesh has " + std::to_string(raw.n_vertices()) +
+                            " vertices)");
+      if (vertex[p.vertex] < 0)
+        throw_invalid_input(what + "vertex " + std::to_string(p.vertex) +
+                            " is not on the surface (unreferenced or removed by validation)");
+      p.vertex = vertex[p.vertex];
+    } else if (p.face >= 0) {
+      if (p.face >= raw.n_faces())
+        throw_invalid_input(what + "face " + std::to_string(p.face) +
+                            " is out of range (the mesh has " + std::to_string(raw.n_faces()) +
+                            " faces)");
+      const Index nf = face[p.face];
+      if (nf < 0)
+        throw_invalid_input(what + "face " + std::to_string(p.face) + " was removed by validation");
+      // Corners may have been re-ordered (re-oriented faces): carry each barycentric with its
+      // vertex.
+      std::array<double, 3> bary{0.0, 0.0, 0.0};
+      const Face& old_face = raw.faces[p.face];
+      const Face& new_face = prepared.mesh.faces[nf];
+      for (int c = 0; c < 3; ++c)
+        for (int d = 0; d < 3; ++d)
+          if (vertex[old_face[c]] == new_face[d]) bary[d] = p.bary[c];
+      p.face = nf;
+      p.bary = bary;
+    }
+  }
+  return features;
+}
+
 }  // namespace
 
 Eigen::Quaterniond parse_quaternion(const std::string& text) {
@@ -197,8 +239,15 @@ MorphResult morph_files(std::span<const std::filesystem::path> inputs,
     throw_invalid_input("morph: " + std::to_string(inputs.size()) +
                         " model(s) given; a morph needs 2 or more");
   std::vector<Mesh> meshes;
-  for (const auto& path : inputs) meshes.push_back(load_pipeline_input(path));
-  MorphResult result = morph_models(meshes, options, progress);
+  MorphOptions local = options;
+  for (size_t m = 0; m < inputs.size(); ++m) {
+    const Mesh raw = read_mesh(inputs[m]);
+    PreparedMesh prepared = prepare_pipeline_input(raw);
+    if (m < local.features.size())
+      local.features[m] = renumber_features(raw, prepared, local.features[m]);
+    meshes.push_back(std::move(prepared.mesh));
+  }
+  MorphResult result = morph_models(meshes, local, progress);
   Stopwatch clock;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
