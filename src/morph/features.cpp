@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -269,7 +271,7 @@ ConstrainResult constrain_sphere_map(const Mesh& mesh, std::vector<Vec3>& s,
           rings[it->second].push_back(f[(c + 2) % 3]);
         }
   }
-  double t = 0.0, dt = 0.25;
+  double t = 0.0, dt = 0.25, rescued_at = -1.0;
   std::vector<Vec3> trial(nv);
   report_progress(progress, "constrain", 0.0);
   while (t < 1.0 && k > 0) {
@@ -310,11 +312,14 @@ ConstrainResult constrain_sphere_map(const Mesh& mesh, std::vector<Vec3>& s,
     if (ok) {
       for (Index v = 0; v < nv; ++v) {
         Vec3 w = Vec3::Zero();
+        bool moved = false;
         for (size_t i = 0; i < k; ++i) {
           const double b = bump(angle_between(s[v], cur[i]) / radius[i]);
-          if (b > 0.0) w += b * omega[i];
+          if (b > 0.0) w += b * omega[i], moved = true;
         }
-        trial[v] = rotate(s[v], w).normalized();
+        trial[v] = moved ? rotate(s[v], w).normalized() : s[v];
+        // Only what the warp touched is relaxed after the step (the rest did not change).
+        relax.fixed_vertices[v] = moved && !fixed[v] ? 0 : 1;
       }
       for (size_t i = 0; i < k; ++i) trial[vertices[i]] = next[i];
       for (const Face& f : mesh.faces)
@@ -332,6 +337,17 @@ ConstrainResult constrain_sphere_map(const Mesh& mesh, std::vector<Vec3>& s,
     if (!ok) {
       ++result.rejected_steps;
       dt *= 0.5;
+      if (dt < 1e-2 && rescued_at != t) {
+        // Short steps mean the neighbourhood ahead of a feature is crowded: relax the whole
+        // map (features pinned) more thoroughly once at this t, then retry with a longer step.
+        rescued_at = t;
+        relax.fixed_vertices = fixed;
+        relax.convergence_threshold = options.final_threshold;
+        relax.max_visits_per_vertex = 2.0;
+        result.vertex_visits += optimize_sphere_map(mesh, s, relax).vertex_visits;
+        dt = 0.05;
+        continue;
+      }
       if (dt < options.min_step) {
         const double left = angle_between(s[vertices[worst]], goal[worst]);
         throw_invalid_input(mesh.name + ": feature " + std::to_string(worst) + " (vertex " +
@@ -353,6 +369,8 @@ ConstrainResult constrain_sphere_map(const Mesh& mesh, std::vector<Vec3>& s,
     report_progress(progress, "constrain", 0.9 * t);
   }
   for (size_t i = 0; i < k; ++i) s[vertices[i]] = goal[i];
+  relax.fixed_vertices = fixed;
+  relax.newton_iterations = options.final_newton_iterations;
   relax.convergence_threshold = options.final_threshold;
   relax.max_visits_per_vertex = options.final_visits_per_vertex;
   result.vertex_visits += optimize_sphere_map(mesh, s, relax).vertex_visits;

@@ -180,6 +180,7 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
   // 3. Features onto common points: the normalized mean of the aligned images.
   clock.reset();
   if (constrained) {
+    result.aligned_sphere_points = result.sphere_points;
     const size_t nfeat = feature_vertices[0].size();
     result.feature_targets.resize(nfeat);
     for (size_t i = 0; i < nfeat; ++i) {

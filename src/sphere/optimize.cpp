@@ -1,10 +1,13 @@
 #include "globe/sphere/optimize.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <thread>
 
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
+#include "sphere/detail/global_newton.h"
 #include "sphere/detail/relax.h"
 
 namespace globe {
@@ -64,6 +67,23 @@ SphereOptimizeResult optimize_sphere_map(const Mesh& mesh, std::vector<Vec3>& sp
 
   SphereOptimizeResult r;
   r.energy_before = total_energy(mesh, pos, sphere_points, weight, options.stretch);
+  if (options.newton_iterations > 0) {
+    detail::GlobalNewtonProblem gp;
+    gp.faces = &mesh.faces;
+    gp.n_faces = mesh.n_faces();
+    gp.n_vertices = static_cast<Index>(nv);
+    gp.positions = pos.data();
+    gp.sphere = sphere_points.data();
+    gp.face_weight = weight.data();
+    gp.fixed = options.fixed_vertices.empty() ? nullptr : options.fixed_vertices.data();
+    detail::GlobalNewtonOptions go;
+    go.max_iterations = options.newton_iterations;
+    go.relative_tolerance = options.newton_tolerance;
+    go.threads = options.threads > 0
+                     ? options.threads
+                     : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    detail::global_newton(gp, options.stretch, go);
+  }
   detail::VertexRelaxer relaxer(options.stretch, options.method, options.line_search_directions,
                                 options.seed);
   detail::RelaxProblem pr;

@@ -59,12 +59,15 @@ struct ConstrainOptions {
   double max_step = 0.25;
   /// Smallest step of t before a feature is declared unreachable (0, 0.1).
   double min_step = 1e-4;
-  /// Relaxation after each step: optimize_sphere_map's visit cap per vertex and threshold.
+  /// Relaxation after each step (of the vertices the warp moved): optimize_sphere_map's visit
+  /// cap per vertex and threshold.
   double step_visits_per_vertex = 1.0;
   double step_threshold = 1e-2;
-  /// Final relaxation with the features pinned.
-  double final_visits_per_vertex = 20.0;
-  double final_threshold = 1e-4;
+  /// Final relaxation with the features pinned: all-vertex Newton steps (at most), then
+  /// one-vertex passes.
+  int final_newton_iterations = 60;
+  double final_visits_per_vertex = 5.0;
+  double final_threshold = 1e-3;
   StretchOptions stretch = {};  ///< energy of the relaxations (S → M)
 };
 

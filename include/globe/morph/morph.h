@@ -76,6 +76,9 @@ struct MorphResult {
   std::vector<MorphModelReport> models;
   /// Per model, the final #V sphere points (aligned, constrained) of its input mesh.
   std::vector<std::vector<Vec3>> sphere_points;
+  /// The same maps after the alignment, before the feature constraints (features only; else
+  /// empty: sphere_points are those).
+  std::vector<std::vector<Vec3>> aligned_sphere_points;
   std::vector<Vec3> feature_targets;    ///< the common sphere points (features only)
   Mat3 orientation = Mat3::Identity();  ///< the shared D → M orientation R
   DomainType domain = DomainType::Octahedron;

@@ -41,6 +41,15 @@ struct SphereOptimizeOptions {
   int line_search_directions = 4;
   /// Seed for PaperLineSearch's directions (results are deterministic for a seed).
   std::uint64_t seed = 1;
+  /// Pinning (feature constraints, morph/features.h): up to this many projected-Newton steps
+  /// on all free vertices at once (parametrize.h's global relaxation, fixed_vertices held) run
+  /// before the one-vertex passes; they remove the low-frequency distortion the one-vertex
+  /// passes converge slowly on. Each step stays an embedding. 0 = none (default).
+  int newton_iterations = 0;
+  /// ... stopping once a step lowers the energy by less than this fraction.
+  double newton_tolerance = 1e-4;
+  /// ... on this many threads (0 = all cores; results do not depend on it).
+  int threads = 0;
 };
 
 struct SphereOptimizeResult {

@@ -1,0 +1,92 @@
+// The morph pipeline on horse ↔ camel from ../shared/models with the shipped features
+// (data/features): the alignment's residual against 1,000 random rotations measured here with
+// the sampler, every feature on its target, no folded triangle (signed determinants computed
+// here), the stretch efficiency kept ≥ 0.8 × the unconstrained one. Minutes: label "long".
+#include <gtest/gtest.h>
+
+#include "globe/core/random.h"
+#include "globe/mesh/validate.h"
+#include "globe/morph/morph.h"
+#include "globe/remesh/sample.h"
+#include "support/fixtures.h"
+
+namespace globe {
+namespace {
+
+// Mean squared distance between the normalized surfaces a(s) and b(R s) over `samples`,
+// through sample_surface (not the alignment's own evaluator).
+struct Normalized {
+  const Mesh* mesh;
+  std::unique_ptr<SphereLocator> locator;
+  Vec3 c;
+  double scale;
+};
+
+Normalized normalized(const Mesh& mesh, const std::vector<Vec3>& s) {
+  const SphereMapSurface ref(mesh, s);  // only its centroid and scale
+  return {&mesh, std::make_unique<SphereLocator>(s, mesh.faces), ref.centroid(), ref.scale()};
+}
+
+double residual(const Normalized& a, const Normalized& b, const Mat3& R,
+                const std::vector<Vec3>& samples) {
+  std::vector<Vec3> turned;
+  for (const Vec3& s : samples) turned.push_back(R * s);
+  SampleOptions no_extras{.normals = false, .colors = false, .texcoords = false};
+  const SurfaceSamples pa = sample_surface(*a.mesh, *a.locator, samples, no_extras);
+  const SurfaceSamples pb = sample_surface(*b.mesh, *b.locator, turned, no_extras);
+  double e = 0.0;
+  for (size_t i = 0; i < samples.size(); ++i)
+    e += ((pa.positions[i] - a.c) / a.scale - (pb.positions[i] - b.c) / b.scale).squaredNorm();
+  return e / samples.size();
+}
+
+TEST(MorphModels, HorseCamelAlignmentAndFeatures) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  const auto models = test::shared_models_dir();
+  const auto features = test::data_dir() / "features";
+  std::vector<Mesh> meshes = {load_pipeline_input(models / "horse.obj"),
+                              load_pipeline_input(models / "camel.obj")};
+  MorphOptions o;
+  o.n = 16;
+  o.frames = 0;
+  o.param.effort = 0;
+  o.features = {read_feature_file(features / "horse.txt"),
+                read_feature_file(features / "camel.txt")};
+  const MorphResult r = morph_models(meshes, o);
+
+  // Alignment: the aligned maps (before the features) against 1,000 random rotations.
+  const auto& aligned = r.aligned_sphere_points;
+  const Normalized a = normalized(meshes[0], aligned[0]);
+  const Normalized b = normalized(meshes[1], aligned[1]);
+  const auto samples = fibonacci_sphere(4096);
+  const double found = residual(a, b, Mat3::Identity(), samples);
+  EXPECT_NEAR(found, r.models[1].residual, 1e-9);
+  SplitMix rng{20261218};
+  double best_random = 1e300;
+  for (int t = 0; t < 1000; ++t) {
+    const double u1 = rng.uniform(), u2 = 2 * kPi * rng.uniform(), u3 = 2 * kPi * rng.uniform();
+    const Eigen::Quaterniond q(std::sqrt(1 - u1) * std::sin(u2), std::sqrt(1 - u1) * std::cos(u2),
+                               std::sqrt(u1) * std::sin(u3), std::sqrt(u1) * std::cos(u3));
+    best_random = std::min(best_random, residual(a, b, q.toRotationMatrix(), samples));
+  }
+  EXPECT_LE(found, best_random);
+  RecordProperty("residual", std::to_string(found));
+  RecordProperty("best_random_residual", std::to_string(best_random));
+
+  // Features.
+  for (int m = 0; m < 2; ++m) {
+    const auto& s = r.sphere_points[m];
+    for (size_t i = 0; i < o.features[m].size(); ++i)
+      EXPECT_LT((s[o.features[m][i].vertex] - r.feature_targets[i]).norm(), 1e-9) << i;
+    Index folded = 0;
+    for (const Face& f : meshes[m].faces)
+      if (s[f[0]].dot(s[f[1]].cross(s[f[2]])) <= 0.0) ++folded;
+    EXPECT_EQ(folded, 0);
+    const double ratio = r.models[m].stretch_efficiency / r.models[m].stretch_efficiency_free;
+    EXPECT_GE(ratio, 0.8) << r.models[m].name;
+    RecordProperty("stretch_ratio_" + std::to_string(m), std::to_string(ratio));
+  }
+}
+
+}  // namespace
+}  // namespace globe
