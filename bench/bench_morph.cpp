@@ -27,7 +27,7 @@ globe::Mesh shape(int variant) {
 const globe::MorphableGeometryImage& morph_257() {
   static const globe::MorphableGeometryImage morph = [] {
     globe::RemeshOptions ro;
-    ro.n = 256;
+    ro.n = 128;  // the octahedron image is (2n + 1)² = 257²
     ro.split = globe::CellSplit::Domain;
     const globe::RemeshDomain domain = globe::prepare_remesh_domain(ro);
     std::vector<globe::SurfaceSamples> samples;
@@ -60,7 +60,7 @@ void BM_Morph30FramesOf257(benchmark::State& state) {
   state.counters["faces"] = morph.n_faces();
   std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_Morph30FramesOf257)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_Morph30FramesOf257)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_MorphGlbOf257(benchmark::State& state) {
   const auto& morph = morph_257();
