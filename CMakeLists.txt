@@ -9,6 +9,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static stage libraries are also linked into the Python extension module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(GLOBE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GLOBE_BUILD_BENCH "Build the Google Benchmark programs" ON)
@@ -17,6 +19,7 @@ option(GLOBE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GlobeDependencies)
+include(GNUInstallDirs)
 
 if(GLOBE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -27,6 +30,11 @@ endif()
 add_library(globe_warnings INTERFACE)
 target_compile_options(globe_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
   -Wno-error=deprecated-declarations)
+# -fPIC alone lets GCC assume any global function may be interposed at run time, which blocks
+# inlining across functions of one file; nothing interposes into these static libraries.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(globe_warnings INTERFACE -fno-semantic-interposition)
+endif()
 
 # ---- the library: one static library per pipeline stage (src/<stage>/*.cpp, globbed so a stage
 # can grow without touching this file), linked in dependency order; globe::globe is all of them.
@@ -41,24 +49,35 @@ set(GLOBE_DEPS_metrics mesh)
 set(GLOBE_DEPS_remesh gim metrics)
 add_library(globe INTERFACE)
 add_library(globe::globe ALIAS globe)
+target_compile_features(globe INTERFACE cxx_std_20)
 foreach(stage ${GLOBE_STAGES})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
   add_library(globe_${stage} STATIC ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/empty.cpp)
-  target_include_directories(globe_${stage} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  target_include_directories(globe_${stage}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(globe_${stage} PUBLIC Eigen3::Eigen globe_thirdparty_public
-    PRIVATE globe_warnings globe_thirdparty_private)
+    PRIVATE $<BUILD_INTERFACE:globe_warnings> globe_thirdparty_private)
   foreach(dep ${GLOBE_DEPS_${stage}})
     target_link_libraries(globe_${stage} PUBLIC globe_${dep})
   endforeach()
   target_compile_definitions(globe_${stage} PUBLIC GLOBE_VERSION="${PROJECT_VERSION}")
+  set_target_properties(globe_${stage} PROPERTIES EXPORT_NAME ${stage})  # globe::<stage>
   target_link_libraries(globe INTERFACE globe_${stage})
 endforeach()
 
-# The optimized domain maps are read from the source tree (the one file that needs its path, so
-# that every other translation unit compiles to the same command line in any checkout).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/domain/domain_map.cpp PROPERTIES
-  COMPILE_DEFINITIONS GLOBE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The optimized domain maps (data/domain_maps/*.gdm, made by scripts/make-domain-maps) are
+# compiled into globe_domain, so an installed or moved library never looks for a source tree.
+# Regenerating a .gdm file re-embeds it at the next build.
+file(GLOB GLOBE_DOMAIN_MAP_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/domain_maps/*.gdm)
+set(GLOBE_EMBEDDED_MAPS ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_domain_maps.cpp)
+add_custom_command(OUTPUT ${GLOBE_EMBEDDED_MAPS}
+  COMMAND ${CMAKE_COMMAND} -DMAP_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/domain_maps
+    -DOUTPUT=${GLOBE_EMBEDDED_MAPS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedDomainMaps.cmake
+  DEPENDS ${GLOBE_DOMAIN_MAP_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedDomainMaps.cmake
+  COMMENT "Embedding data/domain_maps/*.gdm into globe_domain" VERBATIM)
+target_sources(globe_domain PRIVATE ${GLOBE_EMBEDDED_MAPS})
 
 # ---- the command-line tool
 file(GLOB GLOBE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/globe/*.cpp)
@@ -66,14 +85,46 @@ add_executable(globe_cli ${GLOBE_APP_SOURCES})
 set_target_properties(globe_cli PROPERTIES OUTPUT_NAME globe RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(globe_cli PRIVATE globe::globe globe_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 
-# ---- examples (compiled so they cannot rot)
-file(GLOB GLOBE_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.cpp)
-foreach(src ${GLOBE_EXAMPLES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(example_${name} ${src})
-  set_target_properties(example_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
-  target_link_libraries(example_${name} PRIVATE globe::globe globe_warnings)
+# ---- examples: an outside project over find_package(globe), built here too so they cannot rot
+# (tests/install builds them again against an installed prefix).
+add_subdirectory(examples)
+
+# ---- install: headers, the static libraries, the CLI, the CMake package and globe.pc. Every
+# installed file is relocatable (tests/install moves the prefix and greps it for build paths).
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/globe TYPE INCLUDE)
+set(GLOBE_INSTALL_TARGETS globe globe_thirdparty_public globe_thirdparty_private)
+foreach(stage ${GLOBE_STAGES})
+  list(APPEND GLOBE_INSTALL_TARGETS globe_${stage})
 endforeach()
+install(TARGETS ${GLOBE_INSTALL_TARGETS} EXPORT globeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS globe_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/data/spot.obj DESTINATION ${CMAKE_INSTALL_DATADIR}/globe)
+
+include(CMakePackageConfigHelpers)
+set(GLOBE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/globe)
+install(EXPORT globeTargets NAMESPACE globe:: DESTINATION ${GLOBE_CMAKE_DIR})
+configure_package_config_file(cmake/globeConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/globeConfig.cmake INSTALL_DESTINATION ${GLOBE_CMAKE_DIR})
+# 0.x: a minor version may change the API.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/globeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/globeConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/globeConfigVersion.cmake
+  ${CMAKE_CURRENT_SOURCE_DIR}/cmake/GlobeLinkLibraries.cmake DESTINATION ${GLOBE_CMAKE_DIR})
+
+# pkg-config: the stage libraries in link order (each before what it depends on; GLOBE_STAGES
+# lists dependencies first), then the link-only libraries. All are static, so Libs has them all.
+set(GLOBE_PC_LIBS "")
+set(reversed ${GLOBE_STAGES})
+list(REVERSE reversed)
+foreach(stage ${reversed})
+  string(APPEND GLOBE_PC_LIBS " -lglobe_${stage}")
+endforeach()
+# globe.pc finds the prefix from its own directory, so the prefix can move.
+file(RELATIVE_PATH GLOBE_PC_PREFIX_FROM_PCDIR /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+string(REGEX REPLACE "/$" "" GLOBE_PC_PREFIX_FROM_PCDIR "${GLOBE_PC_PREFIX_FROM_PCDIR}")
+configure_file(cmake/globe.pc.in ${CMAKE_CURRENT_BINARY_DIR}/globe.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/globe.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # Developer tools (tools/make_large_mesh: the 2M-face input of the large-mesh benchmark;
 # tools/scale_spread: the efficiency of scaled and translated copies).

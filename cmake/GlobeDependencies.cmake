@@ -6,57 +6,33 @@ macro(globe_require pkg apt)
   endif()
 endmacro()
 
-macro(globe_require_header var header apt)
-  find_path(${var} ${header} PATHS /usr/include /usr/include/stb /usr/local/include)
-  if(NOT ${var})
-    message(FATAL_ERROR "globe needs ${header}: install it with `sudo apt-get install ${apt}` (or run scripts/setup)")
-  endif()
-endmacro()
-
+# What a user of the library needs too (globeConfig.cmake finds the same packages): Eigen is in
+# the public headers, TBB and Threads are linked, nlohmann_json is kept public for reports.
 globe_require(Eigen3 libeigen3-dev NO_MODULE)
 globe_require(nlohmann_json nlohmann-json3-dev)
-globe_require(CLI11 libcli11-dev)
 globe_require(TBB libtbb-dev)
 globe_require(Threads libc6-dev)
-
-# OpenMesh ships no CMake config on Debian; find headers and libraries directly.
-find_path(OPENMESH_INCLUDE_DIR OpenMesh/Core/Mesh/TriMeshT.hh)
-find_library(OPENMESH_CORE_LIBRARY NAMES OpenMeshCore)
-find_library(OPENMESH_TOOLS_LIBRARY NAMES OpenMeshTools)
-if(NOT OPENMESH_INCLUDE_DIR OR NOT OPENMESH_CORE_LIBRARY)
-  message(FATAL_ERROR "globe needs OpenMesh: install it with `sudo apt-get install libopenmesh-dev` (or run scripts/setup)")
-endif()
-
-globe_require_header(STB_INCLUDE_DIR stb_image_write.h libstb-dev)
-globe_require_header(TINYEXR_INCLUDE_DIR tinyexr.h libtinyexr-dev)
-find_library(TINYEXR_LIBRARY NAMES tinyexr)
-find_library(STB_LIBRARY NAMES stb)
+# The CLI only.
+globe_require(CLI11 libcli11-dev)
 
 # CHOLMOD (SuiteSparse): the supernodal Cholesky of the sphere optimizer's all-vertex Newton
-# step; Eigen's simplicial LDLT was 44 % of a bunny parametrization. No CMake config on Debian 12.
-find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
-find_library(CHOLMOD_LIBRARY NAMES cholmod)
-find_library(SUITESPARSECONFIG_LIBRARY NAMES suitesparseconfig)
-if(NOT CHOLMOD_INCLUDE_DIR OR NOT CHOLMOD_LIBRARY OR NOT SUITESPARSECONFIG_LIBRARY)
-  message(FATAL_ERROR "globe needs CHOLMOD: install it with `sudo apt-get install libsuitesparse-dev` (or run scripts/setup)")
+# step; Eigen's simplicial LDLT was 44 % of a bunny parametrization. tinyexr and stb: the image
+# writers. None has a CMake package on Debian 12; GlobeLinkLibraries finds them by file.
+include(GlobeLinkLibraries)
+if(GLOBE_MISSING_LINK_LIBRARIES)
+  string(REPLACE ";" ", " missing "${GLOBE_MISSING_LINK_LIBRARIES}")
+  string(REPLACE ";" " " packages "${GLOBE_MISSING_LINK_PACKAGES}")
+  message(FATAL_ERROR "globe needs ${missing}: install it with `sudo apt-get install ${packages}` (or run scripts/setup)")
 endif()
 
+# Exported with the package (globe::thirdparty_public / globe::thirdparty_private): the stage
+# libraries link them PUBLIC / PRIVATE, so a consumer gets the public ones' usage requirements
+# and only the private ones' libraries (static libraries need their dependencies at link time).
 add_library(globe_thirdparty_public INTERFACE)
 target_link_libraries(globe_thirdparty_public INTERFACE nlohmann_json::nlohmann_json Threads::Threads TBB::tbb)
+set_target_properties(globe_thirdparty_public PROPERTIES EXPORT_NAME thirdparty_public)
 
 add_library(globe_thirdparty_private INTERFACE)
-target_include_directories(globe_thirdparty_private SYSTEM INTERFACE ${OPENMESH_INCLUDE_DIR}
-  ${STB_INCLUDE_DIR} ${TINYEXR_INCLUDE_DIR})
 target_compile_definitions(globe_thirdparty_private INTERFACE _USE_MATH_DEFINES)
-target_include_directories(globe_thirdparty_private SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(globe_thirdparty_private INTERFACE ${OPENMESH_CORE_LIBRARY}
-  ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
-if(OPENMESH_TOOLS_LIBRARY)
-  target_link_libraries(globe_thirdparty_private INTERFACE ${OPENMESH_TOOLS_LIBRARY})
-endif()
-if(TINYEXR_LIBRARY)
-  target_link_libraries(globe_thirdparty_private INTERFACE ${TINYEXR_LIBRARY})
-endif()
-if(STB_LIBRARY)
-  target_link_libraries(globe_thirdparty_private INTERFACE ${STB_LIBRARY})
-endif()
+target_link_libraries(globe_thirdparty_private INTERFACE globe::cholmod globe::tinyexr globe::stb)
+set_target_properties(globe_thirdparty_private PROPERTIES EXPORT_NAME thirdparty_private)

@@ -41,3 +41,6 @@ foreach(dir ${GLOBE_TEST_STAGES})
   endif()
   gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${stage})
 endforeach()
+
+# tests/install: the installed package works on its own (label install).
+add_subdirectory(install)

@@ -9,8 +9,10 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 
+#include "domain/embedded_domain_maps.h"
 #include "globe/core/atomic_file.h"
 #include "globe/core/error.h"
 
@@ -66,6 +68,36 @@ void check_cube_split(int s) {
 
 std::array<char, 4> kMagic = {'G', 'D', 'M', '1'};
 
+// One parser for the .gdm bytes of a file and of the maps compiled into the library (the same
+// numbers either way). `where` names the source in messages, `fix` says what to do.
+std::vector<Vec3> parse_domain_map(std::string_view bytes, DomainType type,
+                                   const std::string& where, const std::string& fix, int& n) {
+  auto get32 = [&](size_t at) {
+    std::int32_t v;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return v;
+  };
+  const size_t header = 16;
+  std::int32_t t = -1, nn = 0, nv = 0;
+  if (bytes.size() >= header) t = get32(4), nn = get32(8), nv = get32(12);
+  if (bytes.size() < header || std::memcmp(bytes.data(), kMagic.data(), 4) != 0 ||
+      t != static_cast<int>(type) || nn < 1 || nn > 4096 || nv < 0)
+    throw_io_error(where + ": not a stored " + domain_name(type) + " domain map (bad header); " +
+                   fix);
+  if (bytes.size() != header + 24 * static_cast<size_t>(nv))
+    throw_io_error(where + ": " + std::to_string(bytes.size()) + " bytes where " +
+                   std::to_string(nv) + " points take " +
+                   std::to_string(header + 24 * static_cast<size_t>(nv)) + "; " + fix);
+  std::vector<Vec3> pts(nv);
+  for (size_t k = 0; k < pts.size(); ++k) {
+    double d[3];
+    std::memcpy(d, bytes.data() + header + 24 * k, 24);
+    pts[k] = Vec3(d[0], d[1], d[2]);
+  }
+  n = nn;
+  return pts;
+}
+
 std::shared_ptr<DomainMap::Stored> make_stored(const DomainTessellation& tess,
                                                std::vector<Vec3> sphere) {
   if (sphere.size() != tess.points.size())
@@ -115,8 +147,8 @@ std::string domain_map_kind_name(DomainMapKind kind) {
   return triangle_map_name(static_cast<TriangleMap>(static_cast<int>(kind) - 1));
 }
 
-std::filesystem::path default_domain_map_dir() {
-  return std::filesystem::path(GLOBE_SOURCE_DIR) / "data" / "domain_maps";
+std::string_view embedded_domain_map(DomainType type) {
+  return detail::embedded_domain_map(domain_name(type));
 }
 
 Vec3 project_to_domain(DomainType type, const Vec3& q) {
@@ -140,11 +172,19 @@ DomainMap::DomainMap(DomainType type, const DomainMapOptions& options)
     : type_(type), kind_(options.kind) {
   if (type == DomainType::Cube) check_cube_split(options.cube_split);
   if (kind_ == DomainMapKind::Optimized) {
-    std::filesystem::path dir =
-        options.data_dir.empty() ? default_domain_map_dir() : options.data_dir;
-    std::filesystem::path file = dir / (domain_name(type) + ".gdm");
     int n = 0;
-    std::vector<Vec3> pts = read_domain_map_file(file, type, n);
+    std::vector<Vec3> pts;
+    if (!options.data_dir.empty()) {
+      pts = read_domain_map_file(options.data_dir / (domain_name(type) + ".gdm"), type, n);
+    } else {
+      std::string_view bytes = embedded_domain_map(type);
+      if (bytes.empty())
+        throw_io_error("this globe was built without data/domain_maps/" + domain_name(type) +
+                       ".gdm; run scripts/make-domain-maps (it rebuilds globe) or set "
+                       "DomainMapOptions::data_dir");
+      pts = parse_domain_map(bytes, type, "the embedded " + domain_name(type) + " domain map",
+                             "rebuild globe from a checkout whose data/domain_maps is intact", n);
+    }
     stored_ = make_stored(tessellate_domain(type, n), std::move(pts));
     return;
   }
@@ -323,31 +363,16 @@ void write_domain_map_file(const std::filesystem::path& path, DomainType type, i
 }
 
 std::vector<Vec3> read_domain_map_file(const std::filesystem::path& path, DomainType type, int& n) {
+  const std::string fix =
+      "regenerate it with `globe domains --make-maps DIR` (scripts/make-domain-maps for the "
+      "shipped data/domain_maps)";
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw_io_error(path.string() + ": cannot open the stored " + domain_name(type) +
-                   " domain map; regenerate it with scripts/make-domain-maps");
-  char magic[4];
-  std::int32_t t = -1, nn = 0, nv = 0;
-  in.read(magic, 4);
-  in.read(reinterpret_cast<char*>(&t), 4);
-  in.read(reinterpret_cast<char*>(&nn), 4);
-  in.read(reinterpret_cast<char*>(&nv), 4);
-  if (!in || std::memcmp(magic, kMagic.data(), 4) != 0 || t != static_cast<int>(type) || nn < 1 ||
-      nn > 4096)
-    throw_io_error(path.string() + ": not a stored " + domain_name(type) +
-                   " domain map (bad header); regenerate it with scripts/make-domain-maps");
-  std::vector<Vec3> pts(nv);
-  for (auto& p : pts) {
-    double d[3];
-    in.read(reinterpret_cast<char*>(d), 24);
-    p = Vec3(d[0], d[1], d[2]);
-  }
-  if (!in)
-    throw_io_error(path.string() + ": truncated domain map (" + std::to_string(nv) +
-                   " points expected); regenerate it with scripts/make-domain-maps");
-  n = nn;
-  return pts;
+                   " domain map; " + fix);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw_io_error(path.string() + ": read error; " + fix);
+  return parse_domain_map(bytes, type, path.string(), fix, n);
 }
 
 }  // namespace globe

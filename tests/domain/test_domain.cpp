@@ -2,12 +2,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <random>
 
 #include "globe/core/error.h"
 #include "globe/domain/domain.h"
 #include "globe/domain/domain_map.h"
+#include "support/fixtures.h"
 
 using namespace globe;
 
@@ -201,4 +204,54 @@ TEST(DomainMap, FileRoundTripAndErrors) {
   DomainMap m(DomainType::Cube, {.data_dir = dir});
   EXPECT_EQ(m.stored_n(), 3);
   std::filesystem::remove_all(dir);
+}
+
+namespace {
+std::string file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+}  // namespace
+
+// The maps compiled into the library are data/domain_maps/*.gdm byte for byte, and DomainMap
+// reads the same numbers from either (a remesh is then identical with or without data_dir).
+TEST(DomainMap, EmbeddedMapsAreTheDataFiles) {
+  const auto dir = test::data_dir() / "domain_maps";
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N;
+  for (DomainType t : kTypes) {
+    const std::string file = file_bytes(dir / (domain_name(t) + ".gdm"));
+    ASSERT_GT(file.size(), 16u) << domain_name(t);
+    EXPECT_EQ(embedded_domain_map(t), file) << domain_name(t);
+    DomainMap embedded(t), from_file(t, {.data_dir = dir});
+    EXPECT_EQ(embedded.stored_n(), from_file.stored_n());
+    for (int s = 0; s < 20; ++s) {
+      Vec3 q = Vec3(N(rng), N(rng), N(rng)).normalized();
+      Vec3 p = embedded.to_domain(q);
+      EXPECT_EQ(embedded.to_sphere(p), from_file.to_sphere(p)) << domain_name(t);
+    }
+  }
+}
+
+TEST(DomainMap, CorruptFilesAreRejectedWithTheFix) {
+  const auto dir = test::temp_dir();
+  const std::string good = std::string(embedded_domain_map(DomainType::Octahedron));
+  auto expect_error = [&](const std::string& bytes, const std::string& what) {
+    std::ofstream(dir / "octa.gdm", std::ios::binary) << bytes;
+    try {
+      DomainMap m(DomainType::Octahedron, {.data_dir = dir});
+      ADD_FAILURE() << what << ": accepted";
+    } catch (const Error& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("octa.gdm"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(what), std::string::npos) << msg;
+      EXPECT_NE(msg.find("scripts/make-domain-maps"), std::string::npos) << msg;
+    }
+  };
+  expect_error(good.substr(0, good.size() - 8), "bytes where");  // truncated
+  expect_error(good + "x", "bytes where");                       // trailing garbage
+  expect_error("GDM1", "bad header");
+  std::string wrong_domain = good;
+  wrong_domain[4] = static_cast<char>(static_cast<int>(DomainType::Cube));
+  expect_error(wrong_domain, "bad header");
 }

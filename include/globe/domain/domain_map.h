@@ -1,6 +1,7 @@
 // Domain → sphere parametrizations D → S (Praun & Hoppe 2003 §4.2, Table 2): procedural maps (a
 // spherical triangle map per domain face, cube faces split into 2, 4 or 8 triangles) and
-// stretch-optimized maps precomputed once (scripts/make-domain-maps → data/domain_maps/) on the
+// stretch-optimized maps precomputed once (scripts/make-domain-maps → data/domain_maps/, compiled
+// into the library at build time so an installed globe needs no data files) on the
 // n_store-tessellation and sampled for any n by locating the domain point in the stored
 // tessellation, interpolating the three sphere points barycentrically and renormalizing (i.e. a
 // gnomonic map inside each stored triangle). Stretch is measured D → S, integrated over the sphere.
@@ -37,7 +38,8 @@ std::string domain_map_kind_name(DomainMapKind kind);
 struct DomainMapOptions {
   DomainMapKind kind = DomainMapKind::Optimized;  ///< which D → S map
   int cube_split = 4;  ///< cube, procedural maps only: 2, 4 or 8 triangles per cube face
-  /// Optimized only: directory with <domain>.gdm files; empty = the repository's data/domain_maps.
+  /// Optimized only: a directory with <domain>.gdm files (e.g. maps made with
+  /// `globe domains --make-maps DIR`); empty = the maps compiled into the library.
   std::filesystem::path data_dir = {};
 };
 
@@ -125,7 +127,8 @@ std::vector<Vec3> read_domain_map_file(const std::filesystem::path& path, Domain
 /// inverse; flat-octa: the octahedron).
 Vec3 project_to_domain(DomainType type, const Vec3& q);
 
-/// Default stored-map directory (the repository's data/domain_maps).
-std::filesystem::path default_domain_map_dir();
+/// The .gdm bytes of `type`'s stored map compiled into the library (data/domain_maps/<domain>.gdm
+/// when globe was built; empty if that file was missing then).
+std::string_view embedded_domain_map(DomainType type);
 
 }  // namespace globe
