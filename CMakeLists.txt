@@ -78,6 +78,8 @@ add_custom_command(OUTPUT ${GLOBE_EMBEDDED_MAPS}
   DEPENDS ${GLOBE_DOMAIN_MAP_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedDomainMaps.cmake
   COMMENT "Embedding data/domain_maps/*.gdm into globe_domain" VERBATIM)
 target_sources(globe_domain PRIVATE ${GLOBE_EMBEDDED_MAPS})
+# Clang's -Wpedantic objects to literals beyond the 65536 characters ISO C++ guarantees.
+set_source_files_properties(${GLOBE_EMBEDDED_MAPS} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
 
 # ---- the command-line tool
 file(GLOB GLOBE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/globe/*.cpp)

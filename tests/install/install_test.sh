@@ -8,14 +8,15 @@
 #   4. an example and the installed `globe` CLI run from another directory on the installed
 #      spot.obj (the CLI's remesh uses the optimized domain maps compiled into the library);
 #   5. a one-file program builds with only `pkg-config --cflags --libs globe` and runs.
-# Usage: install_test.sh SOURCE_DIR BUILD_DIR CMAKE CXX GENERATOR [COMPILER_LAUNCHER]
+# Usage: install_test.sh SOURCE_DIR BUILD_DIR CMAKE CXX GENERATOR BUILD_TYPE [COMPILER_LAUNCHER]
 set -euo pipefail
 src=$(realpath "$1")
 build=$(realpath "$2")
 cmake=$3
 cxx=$4
 generator=$5
-launcher=${6:-}
+build_type=$6
+launcher=${7:-}
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/globe-install-test.XXXXXX")
 trap 'rm -rf "$work"' EXIT
@@ -47,8 +48,16 @@ if [ -d "$src/data/domain_maps" ] && find "$prefix" -name '*.gdm' | grep -q .; t
 fi
 
 step "no installed file refers to the source tree, the build tree or the install-time prefix"
+binaries=-a
+case "$build_type" in
+  Debug | RelWithDebInfo)
+    # Debug information names the source files, as it should; check the text files only.
+    echo "($build_type build: the libraries' and the CLI's debug information is not checked)"
+    binaries=-I
+    ;;
+esac
 for p in "$src" "$build" "$work/stage"; do
-  if hits=$(grep -rlF -- "$p" "$prefix"); then
+  if hits=$(grep -rlF $binaries -- "$p" "$prefix"); then
     fail "installed files refer to $p: $(echo $hits)"
   fi
 done
