@@ -1,8 +1,14 @@
 # Every dependency comes from a Debian package; a missing one stops configuration and names it.
+# Each package required here is also recorded for the installed globeConfig.cmake (a static
+# library's users link what it links), except CLI11, which only the CLI uses.
+set(GLOBE_CONFIG_FIND_DEPENDENCIES "")
 macro(globe_require pkg apt)
   find_package(${pkg} ${ARGN} QUIET)
   if(NOT ${pkg}_FOUND)
     message(FATAL_ERROR "globe needs ${pkg}: install it with `sudo apt-get install ${apt}` (or run scripts/setup)")
+  endif()
+  if(NOT "${pkg}" STREQUAL "CLI11")
+    string(APPEND GLOBE_CONFIG_FIND_DEPENDENCIES "globe_find_dependency(${apt} ${pkg} ${ARGN})\n")
   endif()
 endmacro()
 
