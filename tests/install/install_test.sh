@@ -7,7 +7,8 @@
 #      against the moved prefix, without the registry, and its compile lines name neither tree;
 #   4. an example and the installed `globe` CLI run from another directory on the installed
 #      spot.obj (the CLI's remesh uses the optimized domain maps compiled into the library);
-#   5. a one-file program builds with only `pkg-config --cflags --libs globe` and runs.
+#   5. a one-file program builds with only `pkg-config --cflags --libs globe` and runs, and links
+#      with every object of the globe libraries (so globe.pc lists every library they need).
 # Usage: install_test.sh SOURCE_DIR BUILD_DIR CMAKE CXX GENERATOR BUILD_TYPE [COMPILER_LAUNCHER]
 set -euo pipefail
 src=$(realpath "$1")
@@ -108,7 +109,23 @@ flags=$(pkg-config --cflags --libs globe) || fail "pkg-config cannot resolve glo
 case "$flags" in *"$prefix"*) ;; *) fail "pkg-config flags do not point into the moved prefix: $flags" ;; esac
 cp "$src/tests/install/pkgconfig/hello_globe.cpp" .
 # shellcheck disable=SC2086
-$launcher "$cxx" -std=c++20 -O1 hello_globe.cpp $flags -o hello_globe ||
-  fail "compiling with \$(pkg-config --cflags --libs globe) failed"
+$launcher "$cxx" -std=c++20 -O1 -c hello_globe.cpp $(pkg-config --cflags globe) -o hello_globe.o ||
+  fail "compiling with \$(pkg-config --cflags globe) failed"
+# shellcheck disable=SC2086
+"$cxx" hello_globe.o $(pkg-config --libs globe) -o hello_globe ||
+  fail "linking with \$(pkg-config --libs globe) failed"
 ./hello_globe
+# A program pulls in only the objects it uses; linking every object of the globe libraries shows
+# that globe.pc's Libs resolve all of them (a stage that links a new library must add it there).
+whole=""
+rest=""
+for f in $flags; do
+  case "$f" in
+    -lglobe_*) whole="$whole $f" ;;
+    -l* | -L* | -pthread) rest="$rest $f" ;;
+  esac
+done
+# shellcheck disable=SC2086
+"$cxx" hello_globe.o -Wl,--whole-archive $whole -Wl,--no-whole-archive $rest -o hello_all 2>link.log ||
+  fail "globe.pc's Libs leave symbols of the globe libraries undefined: $(grep -m3 'undefined reference' link.log)"
 step "passed"
