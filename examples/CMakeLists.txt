@@ -8,6 +8,9 @@
 cmake_minimum_required(VERSION 3.25)
 project(globe_examples LANGUAGES CXX)
 
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)  # parametrizing is slow at -O0
+endif()
 if(NOT TARGET globe::globe)
   find_package(globe 0.1 REQUIRED)
 endif()
