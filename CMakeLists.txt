@@ -102,31 +102,11 @@ install(TARGETS ${GLOBE_INSTALL_TARGETS} EXPORT globeTargets ARCHIVE DESTINATION
 install(TARGETS globe_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/data/spot.obj DESTINATION ${CMAKE_INSTALL_DATADIR}/globe)
 
-include(CMakePackageConfigHelpers)
-set(GLOBE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/globe)
-install(EXPORT globeTargets NAMESPACE globe:: DESTINATION ${GLOBE_CMAKE_DIR})
-configure_package_config_file(cmake/globeConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/globeConfig.cmake INSTALL_DESTINATION ${GLOBE_CMAKE_DIR})
-# 0.x: a minor version may change the API.
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/globeConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/globeConfig.cmake
-  ${CMAKE_CURRENT_BINARY_DIR}/globeConfigVersion.cmake
-  ${CMAKE_CURRENT_SOURCE_DIR}/cmake/GlobeLinkLibraries.cmake DESTINATION ${GLOBE_CMAKE_DIR})
-
-# pkg-config: the stage libraries in link order (each before what it depends on; GLOBE_STAGES
-# lists dependencies first), then the link-only libraries. All are static, so Libs has them all.
-set(GLOBE_PC_LIBS "")
-set(reversed ${GLOBE_STAGES})
-list(REVERSE reversed)
-foreach(stage ${reversed})
-  string(APPEND GLOBE_PC_LIBS " -lglobe_${stage}")
-endforeach()
-# globe.pc finds the prefix from its own directory, so the prefix can move.
-file(RELATIVE_PATH GLOBE_PC_PREFIX_FROM_PCDIR /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
-string(REGEX REPLACE "/$" "" GLOBE_PC_PREFIX_FROM_PCDIR "${GLOBE_PC_PREFIX_FROM_PCDIR}")
-configure_file(cmake/globe.pc.in ${CMAKE_CURRENT_BINARY_DIR}/globe.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/globe.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+# The CMake package and globe.pc are written once every stage has its link libraries (deferred
+# to the end of this file), so that what a stage links is found by consumers too.
+install(EXPORT globeTargets NAMESPACE globe:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/globe)
+include(GlobePackage)
+cmake_language(DEFER CALL globe_write_package_files)
 
 # Developer tools (tools/make_large_mesh: the 2M-face input of the large-mesh benchmark;
 # tools/scale_spread: the efficiency of scaled and translated copies).

@@ -1,15 +1,13 @@
 # Every dependency comes from a Debian package; a missing one stops configuration and names it.
-# Each package required here is also recorded for the installed globeConfig.cmake (a static
-# library's users link what it links), except CLI11, which only the CLI uses.
-set(GLOBE_CONFIG_FIND_DEPENDENCIES "")
+# The Debian package and the find_package arguments are kept for the installed globeConfig.cmake,
+# which finds again those that the libraries link (cmake/GlobePackage.cmake).
 macro(globe_require pkg apt)
   find_package(${pkg} ${ARGN} QUIET)
   if(NOT ${pkg}_FOUND)
     message(FATAL_ERROR "globe needs ${pkg}: install it with `sudo apt-get install ${apt}` (or run scripts/setup)")
   endif()
-  if(NOT "${pkg}" STREQUAL "CLI11")
-    string(APPEND GLOBE_CONFIG_FIND_DEPENDENCIES "globe_find_dependency(${apt} ${pkg} ${ARGN})\n")
-  endif()
+  set(GLOBE_REQUIRE_${pkg}_APT ${apt})
+  set(GLOBE_REQUIRE_${pkg}_ARGS ${ARGN})
 endmacro()
 
 # What a user of the library needs too (globeConfig.cmake finds the same packages): Eigen is in
