@@ -103,6 +103,16 @@ edges=$(awk '$1 == "f" {
   END { for (x in e) if (e[x] != 2) bad++; printf "%d %d", nf, bad }' spot-remesh/remesh.obj)
 [ "$edges" = "2048 0" ] || fail "remesh.obj is not a closed 2048-triangle mesh (faces, bad edges: $edges)"
 
+# The Python module, when the build has it (the `python` install component): imported from the
+# moved prefix, not from the build tree.
+for site in "$prefix"/lib/python3*/dist-packages; do
+  [ -d "$site/globe" ] || continue
+  step "import globe from $site"
+  where=$(PYTHONPATH=$site /usr/bin/python3 -c 'import globe; print(globe.__file__)') ||
+    fail "python3 cannot import the installed globe module"
+  case "$where" in "$site"/*) ;; *) fail "import globe found $where, not the installed module" ;; esac
+done
+
 step "a program built with pkg-config --cflags --libs globe"
 export PKG_CONFIG_PATH=$(dirname "$pc")
 flags=$(pkg-config --cflags --libs globe) || fail "pkg-config cannot resolve globe.pc"
