@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <mutex>
 
 #include "globe/core/huge_pages.h"
 #include "globe/core/timer.h"
@@ -111,28 +112,46 @@ void huge_page_factor(cholmod_factor* L, cholmod_common& cc) {
   advise_huge_pages(L->x, L->xsize * sizeof(double));
 }
 
+// The settings are process-wide while jobs may run concurrently (threads of one Python process,
+// a batch runner): the first job in pins them and the last one out restores them. Restoring per
+// scope let one job factorize with the thread count another had just restored (two concurrent
+// parametrizations of one mesh differed by 1.7e-10).
 class ScopedSerialBlas {
  public:
   ScopedSerialBlas() {
+    std::lock_guard lock(state().mutex);
+    if (state().users++ > 0) return;
     if (openblas_get_num_threads && openblas_set_num_threads) {
-      previous_ = openblas_get_num_threads();
+      state().previous = openblas_get_num_threads();
       openblas_set_num_threads(1);
     }
     if (omp_get_max_active_levels && omp_set_max_active_levels) {
-      previous_levels_ = omp_get_max_active_levels();
+      state().previous_levels = omp_get_max_active_levels();
       omp_set_max_active_levels(0);
     }
   }
   ~ScopedSerialBlas() {
-    if (previous_ > 0) openblas_set_num_threads(previous_);
-    if (previous_levels_ >= 0) omp_set_max_active_levels(previous_levels_);
+    std::lock_guard lock(state().mutex);
+    if (--state().users > 0) return;
+    if (state().previous > 0) openblas_set_num_threads(state().previous);
+    if (state().previous_levels >= 0) omp_set_max_active_levels(state().previous_levels);
+    state().previous = 0;
+    state().previous_levels = -1;
   }
   ScopedSerialBlas(const ScopedSerialBlas&) = delete;
   ScopedSerialBlas& operator=(const ScopedSerialBlas&) = delete;
 
  private:
-  int previous_ = 0;
-  int previous_levels_ = -1;
+  struct State {
+    std::mutex mutex;
+    int users = 0;
+    int previous = 0;
+    int previous_levels = -1;
+  };
+  static State& state() {
+    static State s;
+    return s;
+  }
 };
 
 // The sparse pattern of the 2n×2n Hessian (both triangles) and, for every face, the value slot
