@@ -2,7 +2,9 @@
 
 #include <string>
 
+#include "globe/core/atomic_file.h"
 #include "globe/core/error.h"
+#include "globe/gim/folder.h"
 
 namespace globe {
 
@@ -68,6 +70,54 @@ std::vector<LodLevel> geometry_image_lod(const DomainGrid& grid, std::span<const
     levels.push_back(std::move(level));
   }
   return levels;
+}
+
+nlohmann::json LodFolderResult::report() const {
+  nlohmann::json out;
+  out["input"] = input;
+  out["domain"] = domain_name(domain);
+  out["split"] = cell_split_name(split);
+  out["levels"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const LodLevel& l = levels[k];
+    out["levels"].push_back(
+        {{"n", l.n},
+         {"grid", {{"width", l.grid.width}, {"height", l.grid.height}, {"charts", l.grid.charts}}},
+         {"vertices", l.remesh.mesh.n_vertices()},
+         {"faces", l.remesh.mesh.n_faces()},
+         {"dir", k < level_dirs.size() ? level_dirs[k] : std::string()}});
+  }
+  return out;
+}
+
+LodFolderResult lod_geometry_image_folder(const std::filesystem::path& input,
+                                          const std::filesystem::path& output,
+                                          const Progress& progress) {
+  const GeometryImageFolder folder = read_geometry_image_folder(input);
+  LodFolderResult r;
+  r.input = input.string();
+  r.output = output.string();
+  r.domain = folder.domain;
+  // The remesh's cell split (older reports have none: the domain's). With the centre rule,
+  // level n takes its diagonals from diagonals.npy, the coarser levels from the image.
+  BuildRemeshOptions bo;
+  if (folder.report.contains("split"))
+    bo.split = parse_cell_split(folder.report["split"].get<std::string>());
+  if (bo.split == CellSplit::CenterSample) bo.cell_diagonal_02 = folder.cell_diagonal_02;
+  r.split = bo.split;
+  // Levels first: a non-power-of-two n fails here, before any progress or file.
+  r.levels = geometry_image_lod(folder.grid, folder.positions, folder.valid, folder.normals, bo);
+  report_progress(progress, "lod", 0.0);
+  for (std::size_t k = 0; k < r.levels.size(); ++k) {
+    const LodLevel& l = r.levels[k];
+    std::filesystem::path ld = output / "n";  // (+= avoids GCC 12's false -Wrestrict on "n" + s)
+    ld += std::to_string(l.n);
+    write_geometry_image_files(ld, l.grid, l.samples, l.remesh.mesh);
+    r.level_dirs.push_back(ld.string());
+    report_progress(progress, "lod", static_cast<double>(k + 1) / r.levels.size());
+  }
+  write_string_atomically(output / "lod.json", r.report().dump(2) + "\n");
+  return r;
 }
 
 }  // namespace globe

@@ -14,8 +14,8 @@
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
 #include "globe/domain/metric_field.h"
+#include "globe/gim/folder.h"
 #include "globe/mesh/io.h"
-#include "globe/remesh/image_io.h"
 #include "globe/sphere/stretch.h"
 
 namespace globe {
@@ -267,112 +267,30 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
   return r;
 }
 
-namespace {
-
-// Charts side by side: pixel (row j, column c·W + i) is sample (c, i, j).
-FloatImage chart_strip(const DomainGrid& grid, int channels,
-                       const std::function<void(Index s, float* px)>& fill) {
-  FloatImage img;
-  img.width = grid.width * grid.charts;
-  img.height = grid.height;
-  img.channels = channels;
-  img.data.assign(static_cast<std::size_t>(img.width) * img.height * channels, 0.0f);
-  for (int c = 0; c < grid.charts; ++c)
-    for (int j = 0; j < grid.height; ++j)
-      for (int i = 0; i < grid.width; ++i)
-        fill(grid.index(c, i, j),
-             &img.data[(static_cast<std::size_t>(j) * img.width + c * grid.width + i) * channels]);
-  return img;
-}
-
-}  // namespace
-
 void write_geometry_image_files(const std::filesystem::path& dir, const DomainGrid& grid,
                                 const SurfaceSamples& samples, const Mesh& remesh) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (!std::filesystem::is_directory(dir))
-    throw_io_error(dir.string() + ": cannot create the output directory");
-  const std::size_t ns = samples.positions.size();
-  if (static_cast<Index>(ns) != grid.n_samples())
-    throw_invalid_input("write_geometry_image_files: sample count does not match the grid");
-  const bool masked =
-      std::any_of(samples.valid.begin(), samples.valid.end(), [](std::uint8_t v) { return !v; });
-  auto ok = [&](Index s) { return samples.valid.empty() || samples.valid[s] != 0; };
-
-  // The files are independent: write them concurrently. Errors are collected per file and the
-  // first in this fixed order is rethrown, so the message does not depend on the scheduling.
-  std::vector<std::function<void()>> jobs;
-  jobs.emplace_back([&] {
-    write_exr(dir / "geometry.exr", chart_strip(grid, masked ? 4 : 3, [&](Index s, float* px) {
-                for (int k = 0; k < 3; ++k) px[k] = static_cast<float>(samples.positions[s][k]);
-                if (masked) px[3] = ok(s) ? 1.0f : 0.0f;
-              }));
-  });
-  if (!samples.normals.empty())
-    jobs.emplace_back([&] {
-      write_exr(dir / "normals.exr", chart_strip(grid, 3, [&](Index s, float* px) {
-                  for (int k = 0; k < 3; ++k) px[k] = static_cast<float>(samples.normals[s][k]);
-                }));
-    });
-  if (!samples.colors.empty())
-    jobs.emplace_back([&] {
-      write_exr(dir / "colors.exr", chart_strip(grid, 3, [&](Index s, float* px) {
-                  for (int k = 0; k < 3; ++k) px[k] = samples.colors[s][k];
-                }));
-    });
-  if (!samples.texcoords.empty())
-    jobs.emplace_back([&] {
-      write_exr(dir / "texcoords.exr", chart_strip(grid, 3, [&](Index s, float* px) {
-                  for (int k = 0; k < 2; ++k) px[k] = static_cast<float>(samples.texcoords[s][k]);
-                }));
-    });
-  jobs.emplace_back([&] {
-    std::vector<float> flat(ns * 3);
-    for (std::size_t s = 0; s < ns; ++s)
-      for (int k = 0; k < 3; ++k) flat[3 * s + k] = static_cast<float>(samples.positions[s][k]);
-    std::vector<std::int64_t> shape{grid.height, grid.width, 3};
-    if (grid.charts > 1) shape.insert(shape.begin(), grid.charts);
-    write_npy(dir / "geometry.npy", flat, shape);
-  });
-  if (masked)
-    jobs.emplace_back([&] {
-      std::vector<std::uint8_t> mask(ns);
-      const FloatImage strip = chart_strip(grid, 1, [&](Index s, float* px) { px[0] = ok(s); });
-      for (std::size_t k = 0; k < ns; ++k) mask[k] = strip.data[k] > 0.5f ? 255 : 0;
-      write_png(dir / "mask.png", mask, strip.width, strip.height, 1);
-    });
-  jobs.emplace_back([&] {
-    const std::vector<std::uint8_t> rgb = shade_geometry_image(
-        samples.positions, samples.valid, grid.width, grid.height, grid.charts);
-    write_png(dir / "preview.png", rgb, grid.width * grid.charts, grid.height, 3);
-  });
-  jobs.emplace_back([&] { write_mesh(remesh, dir / "remesh.ply", {.binary = true}); });
-  jobs.emplace_back([&] { write_mesh(remesh, dir / "remesh.obj"); });
-  std::vector<std::exception_ptr> errors(jobs.size());
-  tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t k) {
-    try {
-      jobs[k]();
-    } catch (...) {
-      errors[k] = std::current_exception();
-    }
-  });
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  write_geometry_image_folder(dir, grid,
+                              {.positions = samples.positions,
+                               .valid = samples.valid,
+                               .normals = samples.normals,
+                               .colors = samples.colors,
+                               .texcoords = samples.texcoords},
+                              &remesh);
 }
 
 void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& result) {
-  write_geometry_image_files(dir, result.grid, result.samples, result.remesh.mesh);
-  if (result.split == CellSplit::CenterSample) {
-    // The centre rule used samples that are not in the image: keep its choice per cell.
-    const DomainGrid& g = result.grid;
-    const int cells_x = grid_cells_per_row(g);
-    const std::vector<std::uint8_t>& d = result.remesh.cell_diagonal_02;
-    const std::vector<float> flat(d.begin(), d.end());
-    std::vector<std::int64_t> shape{g.height - 1, cells_x};
-    if (g.charts > 1) shape.insert(shape.begin(), g.charts);
-    write_npy(dir / "diagonals.npy", flat, shape);
-  }
+  // The centre rule used samples that are not in the image: keep its choice per cell.
+  const bool diagonals = result.split == CellSplit::CenterSample;
+  write_geometry_image_folder(
+      dir, result.grid,
+      {.positions = result.samples.positions,
+       .valid = result.samples.valid,
+       .normals = result.samples.normals,
+       .colors = result.samples.colors,
+       .texcoords = result.samples.texcoords,
+       .cell_diagonal_02 = diagonals ? std::span<const std::uint8_t>(result.remesh.cell_diagonal_02)
+                                     : std::span<const std::uint8_t>()},
+      &result.remesh.mesh);
 }
 
 }  // namespace globe

@@ -6,7 +6,7 @@
 #include "globe/core/error.h"
 #include "globe/mesh/shapes.h"
 #include "globe/metrics/compare.h"
-#include "globe/remesh/image_io.h"
+#include "globe/gim/image_io.h"
 #include "globe/remesh/remesh.h"
 #include "globe/remesh/sample.h"
 #include "remesh_test_util.h"

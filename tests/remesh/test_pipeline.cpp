@@ -4,7 +4,7 @@
 
 #include "globe/core/error.h"
 #include "globe/mesh/shapes.h"
-#include "globe/remesh/image_io.h"
+#include "globe/gim/image_io.h"
 #include "globe/remesh/lod.h"
 #include "globe/remesh/remesh.h"
 #include "remesh_test_util.h"

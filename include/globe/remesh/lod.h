@@ -5,8 +5,13 @@
 // closed genus-0 when the input image has no invalid sample.
 #pragma once
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <span>
+#include <string>
 #include <vector>
+
+#include "globe/core/progress.h"
 
 #include "globe/gim/domain_grid.h"
 #include "globe/remesh/remesh.h"
@@ -30,5 +35,27 @@ std::vector<LodLevel> geometry_image_lod(const DomainGrid& grid, std::span<const
                                          std::span<const std::uint8_t> valid = {},
                                          std::span<const Vec3> normals = {},
                                          const BuildRemeshOptions& options = {});
+
+/// The levels of a geometry-image folder written to disk (`globe lod`).
+struct LodFolderResult {
+  std::string input;   ///< the folder read, as given
+  std::string output;  ///< the directory the levels were written under
+  DomainType domain = DomainType::Octahedron;
+  CellSplit split = CellSplit::Domain;  ///< the remesh's split (report.json "split")
+  std::vector<LodLevel> levels;         ///< n, n/2, …, 1
+  std::vector<std::string> level_dirs;  ///< output/n<m> of each level
+  /// The JSON report (also written as output/lod.json): input, domain, split, and per level n,
+  /// grid {width, height, charts}, vertices, faces, dir.
+  nlohmann::json report() const;
+};
+
+/// `globe lod`: reads the geometry-image folder `input` (gim/folder.h; n a power of two),
+/// computes geometry_image_lod with the folder's split (its diagonals.npy for the centre rule's
+/// level n) and writes every level to output/n<m>/ (write_geometry_image_files) and the report to
+/// output/lod.json. Throws what read_geometry_image_folder and geometry_image_lod throw — before
+/// any progress is reported or any file written — and IoError when a file cannot be written.
+LodFolderResult lod_geometry_image_folder(const std::filesystem::path& input,
+                                          const std::filesystem::path& output,
+                                          const Progress& progress = {});
 
 }  // namespace globe

@@ -1,4 +1,4 @@
-#include "globe/remesh/image_io.h"
+#include "globe/gim/image_io.h"
 
 #include <tinyexr.h>
 
