@@ -73,7 +73,7 @@ void run_param(const ParamArgs& a) {
   const Mesh input = read_mesh(a.input, {}, &rep);
   // Holes (paper §5) are closed by faces flagged as holes; the added vertices come after the
   // validated input's, so outputs for the input's vertices are a prefix of the results.
-  const PipelineInput pin = prepare_for_pipeline(input, a.pipeline);
+  const PreparedInput pin = prepare_input(input, a.pipeline.prepare);
   const PreparedMesh& prepared = pin.prepared;
   const Mesh& mesh = pin.mesh;
   const Mesh& open_mesh = prepared.mesh;
@@ -122,7 +122,7 @@ void run_param(const ParamArgs& a) {
   std::vector<Vec3> ply_points = points;
   if (pin.hole_faces > 0) {
     std::vector<Index> to_output;
-    ply_mesh = closed_mesh_in_output_numbering(input, pin, &to_output);
+    ply_mesh = pin.output_mesh(&to_output);
     ply_points.assign(ply_mesh.positions.size(), Vec3::UnitZ());
     for (std::size_t v = 0; v < to_output.size(); ++v)
       ply_points[to_output[v]] = r.sphere_points[v];
@@ -175,7 +175,7 @@ void run_param(const ParamArgs& a) {
     j["seconds_total"] = total.seconds();
     j["threads"] = r.threads;
     j["outputs"] = {obj_path, ply_path};
-    add_hole_report(j, pin);
+    j.update(pin.hole_report());
     j["notes"] = pin.notes;
     print_json(j);
   } else {

@@ -84,11 +84,10 @@ std::vector<Vec3> read_param_points(const std::string& path, Mesh* mesh_out) {
 // PREFIX.ply as `globe param` writes it (the closed mesh in the input's numbering, per-vertex
 // sx sy sz), so that a parametrization made here (e.g. with --modulate-metric) can be remeshed
 // again with --param.
-void save_param_ply(std::string prefix, const Mesh& raw, const PipelineInput& pin,
-                    const std::vector<Vec3>& sphere) {
+void save_param_ply(std::string prefix, const PreparedInput& pin, const std::vector<Vec3>& sphere) {
   if (prefix.size() < 4 || prefix.substr(prefix.size() - 4) != ".ply") prefix += ".ply";
   std::vector<Index> to_output;
-  const Mesh out = closed_mesh_in_output_numbering(raw, pin, &to_output);
+  const Mesh out = pin.output_mesh(&to_output);
   std::vector<double> sx(out.positions.size()), sy(sx.size()), sz(sx.size());
   for (std::size_t v = 0; v < to_output.size(); ++v) {
     const auto w = static_cast<std::size_t>(to_output[v]);
@@ -125,7 +124,7 @@ void run_remesh(const RemeshArgs& a) {
   const Mesh raw = read_mesh(a.input);
   // The same validation and (deterministic) hole filling as `globe param`, so an open input is
   // remeshed as exactly the closed mesh that was parametrized.
-  PipelineInput pin = prepare_for_pipeline(raw, a.pipeline);
+  PreparedInput pin = prepare_input(raw, a.pipeline.prepare);
   notes = pin.notes;
   o.modulate_metric = a.modulate_metric;
   // What does not depend on the parametrization is prepared on a second thread meanwhile: the
@@ -172,7 +171,7 @@ void run_remesh(const RemeshArgs& a) {
     } else {
       // PREFIX.ply of an open input holds the closed mesh: input vertices and faces, then those
       // added by the hole filling, which is re-run here and must give the same faces.
-      mesh = closed_mesh_in_output_numbering(raw, pin);
+      mesh = pin.output_mesh();
       if (param_mesh.n_vertices() == pin.prepared.mesh.n_vertices() &&
           param_mesh.n_vertices() != mesh.n_vertices())
         throw_invalid_input(ply + ": holds only the " + std::to_string(param_mesh.n_vertices()) +
@@ -204,7 +203,7 @@ void run_remesh(const RemeshArgs& a) {
     sphere = pr.sphere_points;
     seconds_param = pr.seconds_total;
     stretch_sm_param = pr.stretch_efficiency;
-    if (!a.save_param.empty()) save_param_ply(a.save_param, raw, pin, sphere);
+    if (!a.save_param.empty()) save_param_ply(a.save_param, pin, sphere);
   }
   const double seconds_read = watch.seconds() - seconds_param;
 
@@ -236,7 +235,7 @@ void run_remesh(const RemeshArgs& a) {
   j["samples_total"] = r.grid.n_samples();
   j["unique_vertices"] = r.remesh.mesh.n_vertices();
   j["faces"] = r.remesh.mesh.n_faces();
-  add_hole_report(j, pin);
+  j.update(pin.hole_report());
   j["non_hole_vertices"] = r.remesh.mesh.n_vertices();
   j["remesh_boundary_loops"] = remesh_boundary_loops;
   j["invalid_samples"] = r.samples.invalid_samples;
