@@ -14,6 +14,7 @@
 #include "globe/core/timer.h"
 #include "globe/mesh/io.h"
 #include "globe/mesh/validate.h"
+#include "globe/sphere/param_file.h"
 #include "globe/sphere/parametrize.h"
 #include "pipeline_input.h"
 
@@ -74,11 +75,7 @@ void run_param(const ParamArgs& a) {
   // Holes (paper §5) are closed by faces flagged as holes; the added vertices come after the
   // validated input's, so outputs for the input's vertices are a prefix of the results.
   const PreparedInput pin = prepare_input(input, a.pipeline.prepare);
-  const PreparedMesh& prepared = pin.prepared;
   const Mesh& mesh = pin.mesh;
-  const Mesh& open_mesh = prepared.mesh;
-  const bool same_numbering =
-      open_mesh.n_vertices() == input.n_vertices() && open_mesh.n_faces() == input.n_faces();
 
   SphereParamOptions o;
   o.effort = a.effort;
@@ -99,45 +96,8 @@ void run_param(const ParamArgs& a) {
   const SphereParamResult r =
       parametrize_sphere(mesh, o, make_param_progress(a.common.quiet, mesh.n_vertices()));
 
-  // Outputs in the input's numbering (the prepared mesh differs only if the input had
-  // unreferenced vertices or needed re-orientation; then the prepared mesh is written).
-  Mesh sphere_mesh = same_numbering ? input : open_mesh;
-  Mesh ply_mesh = sphere_mesh;
-  std::vector<Vec3> points(sphere_mesh.positions.size(), Vec3::UnitZ());
-  if (same_numbering) {
-    for (std::size_t v = 0; v < prepared.vertex_map.size(); ++v)
-      points[prepared.vertex_map[v]] = r.sphere_points[v];
-  } else {
-    for (std::size_t v = 0; v < points.size(); ++v) points[v] = r.sphere_points[v];
-  }
-  sphere_mesh.positions = points;
-  sphere_mesh.normals.clear();
-  sphere_mesh.texcoords.clear();
-  sphere_mesh.colors.clear();
-  const std::string obj_path = a.output + ".sphere.obj";
-  const std::string ply_path = a.output + ".ply";
-  write_mesh(sphere_mesh, obj_path);
-  // With holes, PREFIX.ply stores the closed mesh (the input's vertices, then the added ones; the
-  // input's faces, then the hole faces), so `globe remesh --param` has every sphere point.
-  std::vector<Vec3> ply_points = points;
-  if (pin.hole_faces > 0) {
-    std::vector<Index> to_output;
-    ply_mesh = pin.output_mesh(&to_output);
-    ply_points.assign(ply_mesh.positions.size(), Vec3::UnitZ());
-    for (std::size_t v = 0; v < to_output.size(); ++v)
-      ply_points[to_output[v]] = r.sphere_points[v];
-  }
-  WriteOptions wo;
-  wo.binary = true;
-  std::vector<double> sx(ply_points.size()), sy(ply_points.size()), sz(ply_points.size());
-  for (std::size_t v = 0; v < ply_points.size(); ++v) {
-    sx[v] = ply_points[v].x();
-    sy[v] = ply_points[v].y();
-    sz[v] = ply_points[v].z();
-  }
-  wo.vertex_properties = {{"sx", sx}, {"sy", sy}, {"sz", sz}};
-  write_mesh(ply_mesh, ply_path, wo);
-
+  const std::vector<std::string> outputs =
+      write_parametrization_files(a.output, input, pin, r.sphere_points);
   if (a.common.json) {
     nlohmann::json j;
     j["file"] = a.input;
@@ -174,7 +134,7 @@ void run_param(const ParamArgs& a) {
     j["seconds_param"] = r.seconds_param;
     j["seconds_total"] = total.seconds();
     j["threads"] = r.threads;
-    j["outputs"] = {obj_path, ply_path};
+    j["outputs"] = outputs;
     j.update(pin.hole_report());
     j["notes"] = pin.notes;
     print_json(j);
@@ -186,7 +146,7 @@ void run_param(const ParamArgs& a) {
                 r.flipped_triangles, r.min_spherical_area, r.spherical_area / kFourPi);
     std::printf("  seconds: pm %.2f, param %.2f, total %.2f (%d thread%s)\n", r.seconds_pm,
                 r.seconds_param, total.seconds(), r.threads, r.threads == 1 ? "" : "s");
-    std::printf("  wrote %s, %s\n", obj_path.c_str(), ply_path.c_str());
+    std::printf("  wrote %s, %s\n", outputs[0].c_str(), outputs[1].c_str());
   }
 }
 

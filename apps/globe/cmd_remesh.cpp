@@ -20,6 +20,7 @@
 #include "globe/mesh/io.h"
 #include "globe/mesh/validate.h"
 #include "globe/remesh/remesh.h"
+#include "globe/sphere/param_file.h"
 #include "globe/sphere/parametrize.h"
 #include "pipeline_input.h"
 
@@ -57,48 +58,6 @@ int default_n(DomainType t) {
     default:
       return 128;
   }
-}
-
-// Sphere points from the sx sy sz properties of a `globe param` PLY.
-std::vector<Vec3> read_param_points(const std::string& path, Mesh* mesh_out) {
-  ReadReport rep;
-  Mesh m = read_mesh(path, {}, &rep);
-  const auto& p = rep.vertex_properties;
-  if (!p.count("sx") || !p.count("sy") || !p.count("sz"))
-    throw_invalid_input(path +
-                        ": no per-vertex sx sy sz properties; pass the PREFIX.ply "
-                        "written by `globe param`");
-  std::vector<Vec3> s(m.positions.size());
-  for (std::size_t v = 0; v < s.size(); ++v) {
-    s[v] = Vec3(p.at("sx")[v], p.at("sy")[v], p.at("sz")[v]);
-    const double len = s[v].norm();
-    if (!(len > 0.5 && len < 2.0))
-      throw_invalid_input(path + ": sphere point of vertex " + std::to_string(v) +
-                          " is not a unit vector; re-run `globe param`");
-    s[v] /= len;
-  }
-  if (mesh_out) *mesh_out = std::move(m);
-  return s;
-}
-
-// PREFIX.ply as `globe param` writes it (the closed mesh in the input's numbering, per-vertex
-// sx sy sz), so that a parametrization made here (e.g. with --modulate-metric) can be remeshed
-// again with --param.
-void save_param_ply(std::string prefix, const PreparedInput& pin, const std::vector<Vec3>& sphere) {
-  if (prefix.size() < 4 || prefix.substr(prefix.size() - 4) != ".ply") prefix += ".ply";
-  std::vector<Index> to_output;
-  const Mesh out = pin.output_mesh(&to_output);
-  std::vector<double> sx(out.positions.size()), sy(sx.size()), sz(sx.size());
-  for (std::size_t v = 0; v < to_output.size(); ++v) {
-    const auto w = static_cast<std::size_t>(to_output[v]);
-    sx[w] = sphere[v].x();
-    sy[w] = sphere[v].y();
-    sz[w] = sphere[v].z();
-  }
-  WriteOptions wo;
-  wo.binary = true;
-  wo.vertex_properties = {{"sx", sx}, {"sy", sy}, {"sz", sz}};
-  write_mesh(out, prefix, wo);
 }
 
 void run_remesh(const RemeshArgs& a) {
@@ -145,51 +104,17 @@ void run_remesh(const RemeshArgs& a) {
     });
   };
   if (!a.param.empty()) {
-    std::string ply = a.param;
-    if (ply.size() < 4 || ply.substr(ply.size() - 4) != ".ply") ply += ".ply";
+    const std::filesystem::path ply = param_file_path(a.param);
     start_early(nullptr);  // the mesh is known only after reading the PLY
-    Mesh param_mesh;
-    sphere = read_param_points(ply, &param_mesh);
+    ParamFile file = read_param_file(ply);
+    sphere = std::move(file.sphere_points);
     if (a.modulate_metric) {
       notes.push_back(
           "--modulate-metric has no effect with --param (the parametrization is given); run "
           "without --param to parametrize with the D->M-modulated metric");
       o.modulate_metric = false;
     }
-    if (pin.hole_faces == 0) {
-      if (param_mesh.n_vertices() == raw.n_vertices() && param_mesh.n_faces() == raw.n_faces()) {
-        mesh = raw;  // keeps the input's own attributes
-        mesh.faces = param_mesh.faces;
-      } else {
-        mesh = param_mesh;
-        notes.push_back("the parametrization's mesh differs from " + a.input +
-                        " (cleaned by globe param); remeshed the mesh stored in " + ply);
-      }
-      if (!find_boundary_loops(mesh).empty())
-        throw_invalid_input(ply + ": has boundary loops but " + a.input +
-                            " is closed; pass the PREFIX.ply that `globe param` wrote for it");
-    } else {
-      // PREFIX.ply of an open input holds the closed mesh: input vertices and faces, then those
-      // added by the hole filling, which is re-run here and must give the same faces.
-      mesh = pin.output_mesh();
-      if (param_mesh.n_vertices() == pin.prepared.mesh.n_vertices() &&
-          param_mesh.n_vertices() != mesh.n_vertices())
-        throw_invalid_input(ply + ": holds only the " + std::to_string(param_mesh.n_vertices()) +
-                            " vertices of the open surface, not the " +
-                            std::to_string(mesh.n_vertices()) +
-                            " of the closed one (written by an older globe param); re-run "
-                            "`globe param` on " +
-                            a.input);
-      if (param_mesh.n_vertices() != mesh.n_vertices() || param_mesh.faces != mesh.faces)
-        throw_invalid_input(
-            ply + ": is not the parametrization of " + a.input + " with its " +
-            std::to_string(pin.boundary_loops) + " hole(s) closed (" +
-            std::to_string(param_mesh.n_vertices()) + " vertices, " +
-            std::to_string(param_mesh.n_faces()) + " faces; expected " +
-            std::to_string(mesh.n_vertices()) + ", " + std::to_string(mesh.n_faces()) +
-            "); re-run `globe param` on it with the same --hole-weight/--largest-component/"
-            "--repair-degenerate flags");
-    }
+    mesh = match_param_file(file, ply, raw, a.input, pin, notes);
   } else {
     mesh = pin.mesh;
     start_early(metrics ? &mesh : nullptr);
@@ -203,7 +128,7 @@ void run_remesh(const RemeshArgs& a) {
     sphere = pr.sphere_points;
     seconds_param = pr.seconds_total;
     stretch_sm_param = pr.stretch_efficiency;
-    if (!a.save_param.empty()) save_param_ply(a.save_param, pin, sphere);
+    if (!a.save_param.empty()) write_closed_param_file(a.save_param, pin, sphere);
   }
   const double seconds_read = watch.seconds() - seconds_param;
 
