@@ -78,6 +78,13 @@ power of two). Returns a list of GeometryImage, finest first; each level's mesh(
 genus 0 when the image has no invalid sample. Uses the image as stored (float32), so the levels
 equal those `globe lod` writes from the image's folder.)";
 
+inline constexpr const char* read_geometry_image =
+    R"(Reads a geometry-image folder (what `globe remesh -o DIR` or GeometryImage.save writes: its
+report.json names the domain and n) into a GeometryImage: positions, normals, colors, texcoords
+and mask from the image files (float32), mesh() rebuilt from them with the folder's cell split
+(diagonals.npy), report = the folder's report.json. Raises OSError for a missing or unreadable
+file, ValueError when an image does not match the report's domain and n.)";
+
 inline constexpr const char* compare =
     R"(Geometric accuracy of mesh b against mesh a (paper Table 3): one-sided rms distances over
 area-uniform samples (`samples` per side, `seed`), their symmetric combination, Hausdorff and

@@ -5,6 +5,7 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -15,8 +16,10 @@
 #include "globe/core/timer.h"
 #include "globe/domain/domain_map.h"
 #include "globe/gim/domain_grid.h"
+#include "globe/gim/folder.h"
 #include "globe/mesh/analysis.h"
 #include "globe/mesh/io.h"
+#include "globe/mesh/prepare.h"
 #include "globe/metrics/compare.h"
 #include "globe/remesh/lod.h"
 #include "globe/remesh/remesh.h"
@@ -45,6 +48,7 @@ struct PyImage {
   nlohmann::json report;
   std::vector<float> positions32, normals32, texcoords32;
   std::vector<std::uint8_t> mask;  ///< 0/1 per sample
+  double seconds = 0.0;            ///< the library job that made it (wall clock, GIL released)
 
   void finish() {
     auto to_float = [](const auto& src, int k) {
@@ -332,7 +336,7 @@ void bind_all(py::module_& m) {
       });
 
   const SphereParamOptions param_defaults;
-  const InputOptions input_defaults;
+  const double hole_weight_default = kDefaultHoleWeight;
   m.def(
       "parametrize",
       [](py::object mesh, py::object F, int effort, bool reproducible, int threads,
@@ -355,20 +359,24 @@ void bind_all(py::module_& m) {
                                 "'");
         if (effort < 0 || effort > 5) throw py::value_error("effort: must be in 0..5");
         if (threads < 0) throw py::value_error("threads: must be >= 0 (0 = all cores)");
-        const InputOptions in{largest_component, repair_degenerate, hole_weight};
-        ParamJob job = run_released(
-            progress, [&](const Progress& pr) { return parametrize_job(p->mesh, in, o, pr); });
+        o.stretch.hole_face_weight = hole_weight;
+        const PrepareInputOptions prep{.largest_component = largest_component,
+                                       .repair_degenerate = repair_degenerate};
         auto out = std::make_shared<PyParam>();
         out->mesh = std::make_shared<PyMesh>();
-        out->mesh->mesh = std::move(job.input.mesh);
-        out->result = std::move(job.result);
+        out->result = run_released(progress, [&](const Progress& pr) {
+          PreparedInput in = prepare_input(p->mesh, prep);
+          SphereParamResult r = parametrize_sphere(in.mesh, o, pr);
+          out->mesh->mesh = std::move(in.mesh);
+          return r;
+        });
         return out;
       },
       doc::parametrize, "mesh"_a, "F"_a = py::none(), py::kw_only(),
       "effort"_a = param_defaults.effort, "reproducible"_a = param_defaults.reproducible,
       "threads"_a = param_defaults.threads, "seed"_a = param_defaults.seed, "method"_a = "newton",
       "integration"_a = "exact", "largest_component"_a = false, "repair_degenerate"_a = false,
-      "hole_weight"_a = input_defaults.hole_weight, "progress"_a = py::none());
+      "hole_weight"_a = hole_weight_default, "progress"_a = py::none());
 
   // ---- geometry images
   py::class_<PyImage, ImagePtr>(m, "GeometryImage", doc::image_class)
@@ -443,16 +451,32 @@ void bind_all(py::module_& m) {
                                if (!i.stats || i.stats->accuracy.samples == 0) return py::none();
                                return py::float_(i.stats->accuracy.hausdorff);
                              })
+      .def_property_readonly("seconds", [](const PyImage& i) { return i.seconds; })
       .def_property_readonly("invalid_samples",
                              [](const PyImage& i) { return i.samples.invalid_samples; })
       .def_property_readonly("report", [](const PyImage& i) { return to_python(i.report); })
-      .def("save",
-           [](const PyImage& i, py::object dir) {
-             const py::module_ os = py::module_::import("os");
-             const std::string d = py::str(os.attr("fspath")(dir)).cast<std::string>();
-             py::gil_scoped_release release;
-             write_geometry_image_files(d, i.grid, i.samples, i.remesh.mesh);
-           })
+      .def(
+          "save",
+          [](const PyImage& i, py::object dir) {
+            const py::module_ os = py::module_::import("os");
+            const std::string d = py::str(os.attr("fspath")(dir)).cast<std::string>();
+            py::gil_scoped_release release;
+            GeometryImageChannels c;
+            c.positions = i.samples.positions;
+            c.valid = i.samples.valid;
+            c.normals = i.samples.normals;
+            c.colors = i.samples.colors;
+            c.texcoords = i.samples.texcoords;
+            c.cell_diagonal_02 = i.remesh.cell_diagonal_02;
+            write_geometry_image_folder(d, i.grid, c, &i.remesh.mesh);
+            nlohmann::json report = i.report;
+            if (report.is_null()) report = {{"domain", domain_name(i.domain)}, {"n", i.n}};
+            report["split"] = cell_split_name(i.split);
+            write_geometry_image_report(d, report);
+          },
+          "dir"_a,
+          "Writes the geometry-image folder (the files of `globe remesh -o DIR`, report.json "
+          "included), atomically; read it back with globe.read_geometry_image.")
       .def("__repr__", [](const PyImage& i) {
         return "<globe.GeometryImage " + domain_name(i.domain) + " n=" + std::to_string(i.n) +
                ", " + std::to_string(i.grid.width) + "x" + std::to_string(i.grid.height) +
@@ -492,12 +516,18 @@ void bind_all(py::module_& m) {
         po.reproducible = reproducible;
         po.seed = seed;
         po.threads = threads;
-        const InputOptions in{largest_component, repair_degenerate, hole_weight};
+        po.stretch.hole_face_weight = hole_weight;
+        const PrepareInputOptions prep{.largest_component = largest_component,
+                                       .repair_degenerate = repair_degenerate};
         std::optional<std::vector<Vec3>> given;
         if (!sphere_points.is_none())
           given = sphere_points_arg(sphere_points, p->mesh.n_vertices());
+        double seconds = 0.0;
         RemeshJob job = run_released(progress, [&](const Progress& pr) {
-          return remesh_job(p->mesh, in, po, o, given ? &*given : nullptr, pr);
+          Stopwatch w;
+          RemeshJob j = remesh_job(p->mesh, prep, po, o, given ? &*given : nullptr, pr);
+          seconds = w.seconds();
+          return j;
         });
         auto img = std::make_shared<PyImage>();
         img->domain = o.domain;
@@ -508,6 +538,7 @@ void bind_all(py::module_& m) {
         img->remesh = std::move(job.result.remesh);
         img->sphere_points = std::move(job.result.sphere_points);
         img->stats = std::move(job.result);
+        img->seconds = seconds;
         img->finish();
         return img;
       },
@@ -521,7 +552,7 @@ void bind_all(py::module_& m) {
       "modulate_metric"_a = remesh_defaults.modulate_metric, "effort"_a = param_defaults.effort,
       "reproducible"_a = param_defaults.reproducible, "threads"_a = param_defaults.threads,
       "largest_component"_a = false, "repair_degenerate"_a = false,
-      "hole_weight"_a = input_defaults.hole_weight, "progress"_a = py::none());
+      "hole_weight"_a = hole_weight_default, "progress"_a = py::none());
 
   // ---- lod
   m.def(
@@ -551,6 +582,41 @@ void bind_all(py::module_& m) {
         return out;
       },
       doc::lod, "image"_a);
+
+  m.def(
+      "read_geometry_image",
+      [](py::object dir) {
+        const py::module_ os = py::module_::import("os");
+        const std::string d = py::str(os.attr("fspath")(dir)).cast<std::string>();
+        auto img = std::make_shared<PyImage>();
+        {
+          py::gil_scoped_release release;
+          GeometryImageFolder f = read_geometry_image_folder(d);
+          img->domain = f.domain;
+          img->n = f.n;
+          img->split = f.report.contains("split")
+                           ? parse_cell_split(f.report["split"].get<std::string>())
+                           : CellSplit::Domain;
+          img->samples.positions = std::move(f.positions);
+          img->samples.valid = std::move(f.valid);
+          img->samples.normals = std::move(f.normals);
+          img->samples.colors = std::move(f.colors);
+          img->samples.texcoords = std::move(f.texcoords);
+          img->samples.invalid_samples = static_cast<Index>(
+              std::count(img->samples.valid.begin(), img->samples.valid.end(), 0));
+          BuildRemeshOptions bo;
+          bo.split = img->split == CellSplit::CenterSample && f.cell_diagonal_02.empty()
+                         ? CellSplit::ShorterDiagonal
+                         : img->split;
+          bo.cell_diagonal_02 = f.cell_diagonal_02;
+          img->remesh = build_remesh(f.grid, img->samples, bo);
+          img->grid = std::move(f.grid);
+          img->report = std::move(f.report);
+        }
+        img->finish();
+        return img;
+      },
+      "dir"_a, doc::read_geometry_image);
 
   // ---- compare
   py::class_<CompareResult>(m, "CompareResult", doc::compare_class)
@@ -638,18 +704,20 @@ void bind_all(py::module_& m) {
   // through the Python API with this, in one process).
   m.def(
       "_remesh_seconds_cpp",
-      [](const std::string& path, const std::string& domain, int n, bool metrics) {
+      [](py::object mesh, const std::string& domain, int n, bool metrics) {
+        const std::shared_ptr<PyMesh> p = to_mesh(mesh);
         py::gil_scoped_release release;
-        Stopwatch w;
-        const Mesh raw = read_mesh(path);
         RemeshOptions o;
         o.domain = parse_domain_type(domain);
         o.n = n;
         o.metrics = metrics;
-        const RemeshJob job = remesh_job(raw, {}, {}, o, nullptr, {});
+        SphereParamOptions po;
+        po.stretch.hole_face_weight = kDefaultHoleWeight;
+        Stopwatch w;
+        const RemeshJob job = remesh_job(p->mesh, {}, po, o, nullptr, {});
         return w.seconds();
       },
-      "path"_a, "domain"_a, "n"_a, "metrics"_a);
+      "mesh"_a, "domain"_a, "n"_a, "metrics"_a);
 }
 
 }  // namespace globe::python

@@ -155,10 +155,36 @@ def test_lod_needs_a_power_of_two(spot_param):
         globe.lod(img)
 
 
-def test_save_writes_the_cli_files(spot_octa, tmp_path):
+def test_save_writes_the_cli_files(spot_octa, cli_octa, tmp_path):
     spot_octa.save(tmp_path)
-    assert np.load(tmp_path / "geometry.npy").tobytes() == spot_octa.positions.tobytes()
-    assert (tmp_path / "remesh.obj").exists() and (tmp_path / "geometry.exr").exists()
+    for name in ("geometry.npy", "diagonals.npy"):
+        assert (tmp_path / name).read_bytes() == (cli_octa / name).read_bytes(), name
+    assert (tmp_path / "remesh.obj").read_bytes() == (cli_octa / "remesh.obj").read_bytes()
+    assert json.loads((tmp_path / "report.json").read_text())["n"] == N
+
+
+def test_read_geometry_image_of_the_cli_folder(spot_octa, cli_octa):
+    img = globe.read_geometry_image(cli_octa)
+    assert (img.domain, img.n, img.split) == ("octa", N, spot_octa.split)
+    assert img.positions.tobytes() == np.load(cli_octa / "geometry.npy").tobytes()
+    np.testing.assert_array_equal(img.mask, spot_octa.mask)
+    np.testing.assert_array_equal(img.mesh()[1], spot_octa.mesh()[1])  # same diagonals
+    assert img.report == json.loads((cli_octa / "report.json").read_text())
+    assert img.stretch_efficiency_dm is None and img.positions.base is img
+
+
+def test_saved_image_reads_back_identically(spot_octa, tmp_path):
+    spot_octa.save(tmp_path)
+    img = globe.read_geometry_image(tmp_path)
+    assert img.positions.tobytes() == spot_octa.positions.tobytes()
+    assert img.normals.tobytes() == spot_octa.normals.tobytes()
+    assert [l.positions.tobytes() for l in globe.lod(img)] == \
+        [l.positions.tobytes() for l in globe.lod(spot_octa)]
+
+
+def test_read_geometry_image_errors(tmp_path):
+    with pytest.raises(OSError, match="report.json"):
+        globe.read_geometry_image(tmp_path)
 
 
 def test_info_counts_independently():
