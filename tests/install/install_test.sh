@@ -41,7 +41,9 @@ pc=$(find "$prefix" -name globe.pc -print -quit)
 config=$(find "$prefix" -name globeConfig.cmake -print -quit)
 for f in "$prefix/bin/globe" "$prefix/include/globe/domain/domain_map.h" \
   "$prefix/share/globe/spot.obj" "$pc" "$config"; do
-  [ -n "$f" ] && [ -e "$f" ] || fail "missing from the installed prefix: ${f:-globe.pc or globeConfig.cmake}"
+  if [ -z "$f" ] || [ ! -e "$f" ]; then
+    fail "missing from the installed prefix: ${f:-globe.pc or globeConfig.cmake}"
+  fi
 done
 [ -n "$(find "$prefix" -name libglobe_domain.a)" ] || fail "libglobe_domain.a is not installed"
 if [ -d "$src/data/domain_maps" ] && find "$prefix" -name '*.gdm' | grep -q .; then
@@ -59,7 +61,7 @@ case "$build_type" in
 esac
 for p in "$src" "$build" "$work/stage"; do
   if hits=$(grep -rlF $binaries -- "$p" "$prefix"); then
-    fail "installed files refer to $p: $(echo $hits)"
+    fail "installed files refer to $p: ${hits//$'\n'/ }"
   fi
 done
 
@@ -114,14 +116,16 @@ for site in "$prefix"/lib/python3*/dist-packages; do
 done
 
 step "a program built with pkg-config --cflags --libs globe"
-export PKG_CONFIG_PATH=$(dirname "$pc")
+PKG_CONFIG_PATH=$(dirname "$pc")
+export PKG_CONFIG_PATH
 flags=$(pkg-config --cflags --libs globe) || fail "pkg-config cannot resolve globe.pc"
 case "$flags" in *"$prefix"*) ;; *) fail "pkg-config flags do not point into the moved prefix: $flags" ;; esac
 cp "$src/tests/install/pkgconfig/hello_globe.cpp" .
-# shellcheck disable=SC2086
+# Word splitting of the flags is intended.
+# shellcheck disable=SC2086,SC2046
 $launcher "$cxx" -std=c++20 -O1 -c hello_globe.cpp $(pkg-config --cflags globe) -o hello_globe.o ||
   fail "compiling with \$(pkg-config --cflags globe) failed"
-# shellcheck disable=SC2086
+# shellcheck disable=SC2046
 "$cxx" hello_globe.o $(pkg-config --libs globe) -o hello_globe ||
   fail "linking with \$(pkg-config --libs globe) failed"
 ./hello_globe
