@@ -30,7 +30,7 @@ target_compile_options(globe_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
 
 # ---- the library: one static library per pipeline stage (src/<stage>/*.cpp, globbed so a stage
 # can grow without touching this file), linked in dependency order; globe::globe is all of them.
-set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh)
+set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh smooth)
 set(GLOBE_DEPS_core)
 set(GLOBE_DEPS_mesh core)
 set(GLOBE_DEPS_pm mesh)
@@ -39,6 +39,7 @@ set(GLOBE_DEPS_domain sphere)
 set(GLOBE_DEPS_gim domain)
 set(GLOBE_DEPS_metrics mesh)
 set(GLOBE_DEPS_remesh gim metrics)
+set(GLOBE_DEPS_smooth remesh)
 add_library(globe INTERFACE)
 add_library(globe::globe ALIAS globe)
 foreach(stage ${GLOBE_STAGES})
