@@ -56,6 +56,9 @@ foreach(stage ${GLOBE_STAGES})
   target_link_libraries(globe INTERFACE globe_${stage})
 endforeach()
 
+# The smooth stage's GLSL evaluator (shaders/*.glsl, embedded into globe_smooth).
+add_subdirectory(shaders)
+
 # The optimized domain maps are read from the source tree (the one file that needs its path, so
 # that every other translation unit compiles to the same command line in any checkout).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/domain/domain_map.cpp PROPERTIES

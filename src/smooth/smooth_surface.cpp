@@ -139,10 +139,13 @@ SurfacePoint SmoothSurface::evaluate(double u, double v) const {
   out.du = pu * N;
   out.dv = pv * N;
   const Vec3 c = out.du.cross(out.dv);
-  // At a cone point both derivatives vanish (exactly, up to rounding); |c| then carries no
-  // direction and the normal comes from the second derivatives.
+  // At a cone point both derivatives vanish (up to rounding): |c| carries no direction there and
+  // the normal comes from the second derivatives. The points are recognised by their exact
+  // parameters (as the GLSL evaluator does), and any other point where c vanishes falls back too.
+  const double x = kx + tx, y = ky + ty;
+  const bool cone = ((x == 0 || x == N) && y == n_) || ((y == 0 || y == N) && x == n_);
   const double tiny = 1e-20 * scale_ * scale_;
-  out.normal = c.norm() > tiny ? Vec3(c.normalized()) : cone_normal(u, v, out);
+  out.normal = !cone && c.norm() > tiny ? Vec3(c.normalized()) : cone_normal(u, v, out);
   return out;
 }
 

@@ -1,0 +1,6 @@
+// One triangle covering the viewport (no vertex buffer: gl_VertexID 0, 1, 2), for
+// smooth_evaluate.frag. Prepend `#version 330 core`.
+void main() {
+  vec2 p = vec2(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID & 2) * 2 - 1));
+  gl_Position = vec4(p, 0.0, 1.0);
+}
