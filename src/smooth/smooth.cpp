@@ -7,8 +7,9 @@
 
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
+#include "globe/gim/folder.h"
+#include "globe/gim/image_io.h"
 #include "globe/mesh/io.h"
-#include "globe/remesh/image_io.h"
 #include "globe/remesh/remesh.h"
 
 namespace globe {
@@ -42,6 +43,29 @@ SmoothResult smooth_geometry_image(int n, std::span<const Vec3> samples,
   r.seconds_tessellate = t.seconds();
   r.seconds = timer.seconds();
   return r;
+}
+
+SmoothResult smooth_geometry_image_folder(const std::filesystem::path& dir,
+                                          const SmoothOptions& options, const Progress& progress) {
+  check_resolution(options);
+  const GeometryImageFolder folder = read_geometry_image_folder(dir);
+  if (folder.domain != DomainType::FlatOctahedron)
+    throw_invalid_input(dir.string() + ": a " + domain_name(folder.domain) +
+                        " geometry image; globe smooth needs a flat-octa one (globe remesh "
+                        "--domain flat-octa, or pass the mesh itself)");
+  if (const Index bad = folder.invalid_samples(); bad > 0)
+    throw_invalid_input(dir.string() + ": " + std::to_string(bad) +
+                        " invalid (hole) samples; the smooth surface needs every sample of a "
+                        "closed surface (remesh without holes, or pass the mesh itself)");
+  return smooth_geometry_image(folder.n, folder.positions, options, progress);
+}
+
+SmoothResult smooth_input(const std::filesystem::path& input, const SmoothMeshOptions& options,
+                          const Progress& progress) {
+  if (std::filesystem::is_directory(input))
+    return smooth_geometry_image_folder(input, options.smooth, progress);
+  check_resolution(options.smooth);
+  return smooth_mesh(read_mesh(input), options, progress);
 }
 
 SmoothResult smooth_mesh(const Mesh& mesh, const SmoothMeshOptions& options,

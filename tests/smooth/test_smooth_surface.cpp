@@ -198,12 +198,11 @@ TEST_F(SmoothSurfaceTest, FourConePointsAndTheCornerHaveAgreeingDerivativesAndNo
                                      : Vec2(0, -1);
     const Vec2 along(-inward.y(), inward.x());
     Vec3 mean = Vec3::Zero();
-    for (int k = 0; k <= 64; ++k) {
-      const double th = kPi * k / 64;
+    for (int k = 0; k < 64; ++k) {  // midpoint rule: exact for the quadratic form's cos², sin²
+      const double th = kPi * (k + 0.5) / 64;
       const Vec2 uv = c + r * (std::sin(th) * inward + std::cos(th) * along);
       const SurfacePoint q = s.evaluate(uv.x(), uv.y());
       mean += q.du.cross(q.dv);
-      // the same point from the other side of the cut: the limit agrees
     }
     EXPECT_GT(mean.normalized().dot(p.normal), 1.0 - 1e-6);
     // positions from both sides of the cut converge to the point

@@ -59,6 +59,19 @@ SmoothResult smooth_geometry_image(int n, std::span<const Vec3> samples,
                                    const SmoothOptions& options = {},
                                    const Progress& progress = {});
 
+/// Reads a `globe remesh --domain flat-octa` folder (gim/folder.h) and smooths its image. Throws
+/// globe::Error(InvalidInput) for another domain or an image with invalid (hole) samples, what
+/// read_geometry_image_folder throws for a missing or malformed folder, and what
+/// smooth_geometry_image throws. The resolution is checked before the folder is read.
+SmoothResult smooth_geometry_image_folder(const std::filesystem::path& dir,
+                                          const SmoothOptions& options = {},
+                                          const Progress& progress = {});
+
+/// `globe smooth INPUT`: a directory is read as a geometry-image folder
+/// (smooth_geometry_image_folder with options.smooth), a file as a mesh (read_mesh, smooth_mesh).
+SmoothResult smooth_input(const std::filesystem::path& input, const SmoothMeshOptions& options = {},
+                          const Progress& progress = {});
+
 /// Validates `mesh` (closed genus 0), parametrizes it, remeshes it over the flat octahedron and
 /// smooths that image. Throws globe::Error(InvalidInput) for a mesh the pipeline rejects, a bad n
 /// or resolution.
