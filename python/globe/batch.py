@@ -17,6 +17,7 @@ import logging
 import os
 import shutil
 import sys
+import tempfile
 import time
 import uuid
 from concurrent.futures import ThreadPoolExecutor
@@ -132,6 +133,7 @@ class BatchConfig:
     force: bool = False
     trust_mtime: bool = False
     quiet: bool = False
+    scratch: str | None = None  # local cluster's worker scratch folder (set by run_batch)
 
 
 @dataclass
@@ -224,9 +226,12 @@ def _start_client(cfg: BatchConfig):
     cores = machine_cores()
     workers = cfg.workers or cores
     tpw = cfg.threads_per_worker or 1
+    # Dask's INFO/WARNING lines (worker restarts, stale scratch folders) would break the progress
+    # bar; the worker processes read the level from the environment when they import distributed.
+    os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "error")
     cluster = LocalCluster(n_workers=workers, threads_per_worker=tpw, processes=True,
                            memory_limit=cfg.memory_limit or "auto", dashboard_address=None,
-                           silence_logs=logging.ERROR)
+                           silence_logs=logging.ERROR, local_directory=cfg.scratch)
     return Client(cluster), cluster
 
 
@@ -263,6 +268,8 @@ def run_batch(cfg: BatchConfig, job: Callable[[dict], dict] = batch_job.run_mesh
             cached_n += 1
         todo = [r for r in rows if r.index not in records]
         if todo:
+            if not cfg.scheduler:
+                cfg.scratch = tempfile.mkdtemp(prefix="globe-batch-dask-")
             client, cluster = _start_client(cfg)
             workers = len(client.scheduler_info()["workers"])
             threads = sum(client.nthreads().values())
@@ -278,6 +285,8 @@ def run_batch(cfg: BatchConfig, job: Callable[[dict], dict] = batch_job.run_mesh
                 cluster.close(timeout=10)
         except Exception:  # noqa: BLE001 - shutting down a broken cluster must not hide results
             pass
+        if cfg.scratch:
+            shutil.rmtree(cfg.scratch, ignore_errors=True)
         finished = [records[r.index] for r in rows if r.index in records]
         names = {r.name for r in rows}
         others = [rec for n, rec in store.read_journal().items() if n not in names]
@@ -429,7 +438,7 @@ def summary_table(result: BatchResult, out: Path, max_rows: int = 200) -> str:
     lines.append(f"{s['meshes']} meshes: {c['ok']} ok, {c['rejected']} rejected, "
                  f"{c['failed']} failed, {c['missing']} missing, {c['invalid']} invalid rows; "
                  f"{result.cached} up to date, {result.ran} computed in {result.seconds:.1f} s"
-                 f"{rate} on {result.workers} workers x {result.threads} threads")
+                 f"{rate} on {result.workers} workers ({result.threads} threads)")
     if result.interrupted:
         lines.append("interrupted: rerun the same command to finish the remaining meshes")
     lines.append(f"results: {out / 'results.jsonl'}")
