@@ -37,4 +37,5 @@ void register_domains_command(CLI::App& app);
 void register_remesh_command(CLI::App& app);
 void register_compare_command(CLI::App& app);
 void register_lod_command(CLI::App& app);
+void register_batch_command(CLI::App& app);
 }  // namespace globe::cli

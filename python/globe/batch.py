@@ -40,8 +40,15 @@ def machine_cores() -> int:
 
 # -- command line ------------------------------------------------------------------------------
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors as the other globe commands print them: one line, exit status 1."""
+
+    def error(self, message: str):
+        self.exit(1, f"globe: error: batch: {message} (see globe batch --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="globe batch",
         description="Remesh every mesh of a folder or a manifest (CSV or JSON lines, one mesh "
                     "per row, optionally with per-row options) on a Dask cluster. Each mesh is "
