@@ -153,6 +153,12 @@ class BatchResult:
     workers: int
     threads: int
     interrupted: bool = False
+    seconds_cluster: float = 0.0  # starting (or connecting to) the cluster
+    seconds_tasks: float = 0.0  # first task submitted -> last result committed
+
+    def job_seconds(self) -> float:
+        """The meshes' own time in the workers (computed ones only)."""
+        return sum(r.get("seconds") or 0.0 for r in self.records if not r.get("cached"))
 
     def summary(self) -> dict[str, Any]:
         mins = self.seconds / 60.0
@@ -160,7 +166,8 @@ class BatchResult:
                 "computed": self.ran, "seconds": self.seconds,
                 "meshes_per_minute": self.ran / mins if self.ran and mins > 0 else None,
                 "workers": self.workers, "threads": self.threads,
-                "interrupted": self.interrupted}
+                "seconds_cluster": self.seconds_cluster, "seconds_tasks": self.seconds_tasks,
+                "job_seconds": self.job_seconds(), "interrupted": self.interrupted}
 
 
 def _now() -> str:
@@ -265,6 +272,7 @@ def run_batch(cfg: BatchConfig, job: Callable[[dict], dict] = batch_job.run_mesh
     interrupted = False
     client = cluster = None
     workers = threads = 0
+    seconds_cluster = seconds_tasks = 0.0
     try:
         for row in rows:
             if row.error:
@@ -277,11 +285,15 @@ def run_batch(cfg: BatchConfig, job: Callable[[dict], dict] = batch_job.run_mesh
         if todo:
             if not cfg.scheduler:
                 cfg.scratch = tempfile.mkdtemp(prefix="globe-batch-dask-")
+            t_cluster = time.perf_counter()
             client, cluster = _start_client(cfg)
             workers = len(client.scheduler_info()["workers"])
             threads = sum(client.nthreads().values())
+            t_tasks = time.perf_counter()
+            seconds_cluster = t_tasks - t_cluster
             ran, interrupted = _run_tasks(client, cfg, store, todo, records, job,
                                           _mesh_threads(client, cfg), on_record)
+            seconds_tasks = time.perf_counter() - t_tasks
     except KeyboardInterrupt:
         interrupted = True
     finally:
@@ -303,7 +315,7 @@ def run_batch(cfg: BatchConfig, job: Callable[[dict], dict] = batch_job.run_mesh
     for rec in finished:
         counts[rec["status"]] = counts.get(rec["status"], 0) + 1
     return BatchResult(finished, counts, cached_n, ran, time.perf_counter() - t0, workers,
-                       threads, interrupted)
+                       threads, interrupted, seconds_cluster, seconds_tasks)
 
 
 def _run_tasks(client, cfg: BatchConfig, store: batch_store.OutputStore, todo: list[Row],

@@ -20,15 +20,21 @@ import time
 import numpy as np
 import pytest
 
+import globe
 from globe import batch_manifest, batch_store  # pure Python, no extension needed
+
+# The runs need the compiled module (the pure-Python inputs/store tests do not).
+needs_module = pytest.mark.skipif(not hasattr(globe, "remesh"),
+                                  reason="the globe extension (globe._core) is not built")
 
 ROOT = pathlib.Path(os.environ.get("GLOBE_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 SHARED_MODELS = ROOT.parent.parent / "shared" / "models"
 if not SHARED_MODELS.is_dir():
     SHARED_MODELS = pathlib.Path("/work/shared/models")
 
-# Small meshes of every category: closed genus 0, with holes, not genus 0.
-SUBSET = ["knight.obj", "cow.obj", "spot.obj", "dinosaur-4k.obj", "with-holes/club.obj",
+# Small meshes of every category: closed genus 0, with a hole (the knight without the faces
+# around one vertex, made here: the shared open meshes have 17k faces or more), not genus 0.
+SUBSET = ["knight.obj", "cow.obj", "spot.obj", "dinosaur-4k.obj", "with-holes/knight-holed.obj",
           "not-genus0/eight.obj", "not-genus0/cow-pinched.obj"]
 FAST = ["-n", "16", "--effort", "0", "--samples", "20000"]
 # Fields that differ between two runs of the same mesh (timings, who ran it, where).
@@ -71,9 +77,28 @@ def results_lines(out: pathlib.Path) -> list[dict]:
     return [json.loads(l) for l in (out / "results.jsonl").read_text().splitlines() if l.strip()]
 
 
-def link_models(dest: pathlib.Path, files) -> pathlib.Path:
-    """A folder mirroring part of the shared models (symlinks, same sub-folders)."""
+def holed_knight(dest: pathlib.Path, models: dict) -> dict:
+    """knight.obj without the faces around its vertex 1: one boundary loop, still genus 0.
+    Returns its facts in the shared manifest's terms (counted here, not by globe)."""
+    lines = (SHARED_MODELS / "knight.obj").read_text().splitlines()
+    keep = [l for l in lines if not (l.startswith("f ") and "1" in
+                                     [t.split("/")[0] for t in l.split()[1:]])]
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    dest.write_text("\n".join(keep) + "\n")
+    k = models["knight.obj"]
+    removed = len(lines) - len(keep)
+    assert 3 <= removed <= 12
+    return {**k, "file": "with-holes/knight-holed.obj", "F": k["F"] - removed,
+            "boundary_loops": 1, "sha256": batch_store.file_sha256(dest)}
+
+
+def link_models(dest: pathlib.Path, files, models=None) -> pathlib.Path:
+    """A folder mirroring part of the shared models (symlinks, same sub-folders); the holed
+    knight is written (and added to `models`)."""
     for f in files:
+        if f == "with-holes/knight-holed.obj":
+            models[f] = holed_knight(dest / f, models)
+            continue
         (dest / f).parent.mkdir(parents=True, exist_ok=True)
         (dest / f).symlink_to(SHARED_MODELS / f)
     return dest
@@ -150,15 +175,21 @@ def check_results(out: pathlib.Path, inputs: pathlib.Path, files, models, n=16):
     assert not (out / ".tmp").exists() and not (out / ".trash").exists()
 
 
+_CLEAN: dict = {}
+
+
 @pytest.fixture(scope="session")
 def subset_run(tmp_path_factory):
-    """The clean run of SUBSET (a folder input) that the other tests compare with."""
-    models = shared_manifest()
-    root = tmp_path_factory.mktemp("batch-clean")
-    inputs = link_models(root / "models", SUBSET)
-    out = root / "out"
-    p, j = run_batch(inputs, "-o", out, *FAST, "--workers", "2")
-    return {"inputs": inputs, "out": out, "proc": p, "json": j, "models": models}
+    """The clean run of SUBSET (a folder input) that the other tests compare with (made once
+    per session, also when test_batch_faults.py asks for it)."""
+    if not _CLEAN:
+        models = dict(shared_manifest())
+        root = tmp_path_factory.mktemp("batch-clean")
+        inputs = link_models(root / "models", SUBSET, models)
+        out = root / "out"
+        p, j = run_batch(inputs, "-o", out, *FAST, "--workers", "2")
+        _CLEAN.update(inputs=inputs, out=out, proc=p, json=j, models=models)
+    return _CLEAN
 
 
 # -- inputs (no cluster) -----------------------------------------------------------------------
@@ -263,6 +294,7 @@ def test_options_key_depends_on_every_option():
 
 # -- real meshes on a 2-worker local cluster ---------------------------------------------------
 
+@needs_module
 def test_subset_outputs_reasons_and_second_run_does_no_work(subset_run):
     r = subset_run
     p, j = r["proc"], r["json"]
@@ -279,6 +311,7 @@ def test_subset_outputs_reasons_and_second_run_does_no_work(subset_run):
     check_results(r["out"], r["inputs"], SUBSET, r["models"])
 
 
+@needs_module
 def test_manifest_errors_are_reported_per_row_and_changes_are_redone(tmp_path):
     models = shared_manifest()
     for f in ("knight.obj", "cow.obj"):
@@ -295,7 +328,7 @@ def test_manifest_errors_are_reported_per_row_and_changes_are_redone(tmp_path):
     with open(man, "a") as f:
         f.write('"knight.obj,broken\n')
     out = tmp_path / "out"
-    p, j = run_batch(man, "-o", out, *FAST, "--workers", "2")
+    p, j = run_batch(man, "-o", out, *FAST, "--workers", "1")
     assert p.returncode == 1 and "3 of 6 meshes did not run" in p.stderr.splitlines()[-1]
     st = {(x["name"] or x["row"]): x for x in results_lines(out)}
     assert {k: v["status"] for k, v in st.items()} == {
@@ -318,7 +351,7 @@ def test_manifest_errors_are_reported_per_row_and_changes_are_redone(tmp_path):
     with open(tmp_path / "cow.obj", "a") as f:
         f.write("# same geometry, other bytes\n")
     (out / ".tmp" / "left-by-a-killed-run").mkdir(parents=True)
-    p2, j2 = run_batch(man, "-o", out, *FAST, "--workers", "2")
+    p2, j2 = run_batch(man, "-o", out, *FAST, "--workers", "1")
     redone = {x["name"] for x in j2["results"] if x["status"] == "ok" and not x["cached"]}
     assert redone == {"k-octa", "k-two", "cow"}
     assert j2["summary"]["computed"] == 3
@@ -329,3 +362,30 @@ def test_manifest_errors_are_reported_per_row_and_changes_are_redone(tmp_path):
                                                                  "tetra-12"]
     assert st2["cow"]["input_sha256"] != models["cow.obj"]["sha256"]
     assert not (out / ".tmp").exists()
+
+
+@needs_module
+@pytest.mark.skipif(os.environ.get("GLOBE_LONG_TESTS") != "1",
+                    reason="every shared model: set GLOBE_LONG_TESTS=1 (CTest label long)")
+def test_every_shared_model(tmp_path):
+    """The issue's run: every file of the shared models (closed, with holes, not genus 0) on a
+    2-worker local cluster, then a second run that does no work."""
+    models = shared_manifest()
+    files = sorted(models)
+    out = tmp_path / "out"
+    p, j = run_batch(SHARED_MODELS, "-o", out, *FAST, "--workers", "2", timeout=3600)
+    assert p.returncode == 0, p.stderr
+    check_results(out, SHARED_MODELS, files, models)
+    p2, j2 = run_batch(SHARED_MODELS, "-o", out, *FAST, "--workers", "2")
+    assert (j2["summary"]["computed"], j2["summary"]["cached"]) == (0, len(files))
+
+
+@needs_module
+def test_batch_output_equals_a_direct_remesh(subset_run):
+    """What a worker wrote for knight is what globe.remesh computes in this process."""
+    image = globe.remesh(str(subset_run["inputs"] / "knight.obj"), domain="octa", n=16,
+                         effort=0, samples=20000)
+    G = np.load(subset_run["out"] / "knight" / "octa-16" / "geometry.npy")
+    assert G.dtype == image.positions.dtype and np.array_equal(G, image.positions)
+    rec = json.loads((subset_run["out"] / "knight" / "batch.json").read_text())
+    assert rec["variants"][0]["report"]["psnr_db"] == pytest.approx(image.psnr_db, abs=0)

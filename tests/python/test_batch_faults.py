@@ -18,6 +18,7 @@ import pytest
 import test_batch as tb
 
 subset_run = tb.subset_run  # the session fixture, shared with test_batch.py
+pytestmark = tb.needs_module
 
 
 def start_driver(inputs, out) -> subprocess.Popen:
@@ -133,14 +134,15 @@ def test_killed_driver_loses_only_meshes_in_flight(subset_run, tmp_path):
 
 def test_existing_scheduler_with_shipped_inputs(subset_run, tmp_path):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True,
                                   dashboard_address=None, silence_logs=50,
                                   local_directory=str(tmp_path / "dask")) as cluster:
         out = tmp_path / "out"
         p, j = tb.run_batch(subset_run["inputs"], "-o", out, *tb.FAST, "--ship",
                             "--scheduler", cluster.scheduler_address)
         assert p.returncode == 0, p.stderr
-        assert j["summary"]["workers"] == 2 and j["summary"]["computed"] == len(tb.SUBSET)
+        assert j["summary"]["workers"] == 1 and j["summary"]["threads"] == 2
+        assert j["summary"]["computed"] == len(tb.SUBSET)
         p2 = subprocess.run(tb.batch_cmd(subset_run["inputs"], "-o", out, "--scheduler",
                                          cluster.scheduler_address, "--workers", "3"),
                             capture_output=True, text=True)
