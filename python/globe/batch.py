@@ -155,6 +155,7 @@ class BatchResult:
     interrupted: bool = False
     seconds_cluster: float = 0.0  # starting (or connecting to) the cluster
     seconds_tasks: float = 0.0  # first task submitted -> last result committed
+    rows: int = 0  # rows of the input (more than records when interrupted)
 
     def job_seconds(self) -> float:
         """The meshes' own time in the workers (computed ones only)."""
@@ -162,7 +163,7 @@ class BatchResult:
 
     def summary(self) -> dict[str, Any]:
         mins = self.seconds / 60.0
-        return {"meshes": len(self.records), **self.counts, "cached": self.cached,
+        return {"meshes": len(self.records), "rows": self.rows, **self.counts, "cached": self.cached,
                 "computed": self.ran, "seconds": self.seconds,
                 "meshes_per_minute": self.ran / mins if self.ran and mins > 0 else None,
                 "workers": self.workers, "threads": self.threads,
@@ -315,7 +316,7 @@ def run_batch(cfg: BatchConfig, job: Callable[[dict], dict] = batch_job.run_mesh
     for rec in finished:
         counts[rec["status"]] = counts.get(rec["status"], 0) + 1
     return BatchResult(finished, counts, cached_n, ran, time.perf_counter() - t0, workers,
-                       threads, interrupted, seconds_cluster, seconds_tasks)
+                       threads, interrupted, seconds_cluster, seconds_tasks, len(rows))
 
 
 def _run_tasks(client, cfg: BatchConfig, store: batch_store.OutputStore, todo: list[Row],
@@ -454,7 +455,8 @@ def summary_table(result: BatchResult, out: Path, max_rows: int = 200) -> str:
     c = result.counts
     rate = f", {s['meshes_per_minute']:.1f} meshes/min" if s["meshes_per_minute"] else ""
     lines.append("")
-    lines.append(f"{s['meshes']} meshes: {c['ok']} ok, {c['rejected']} rejected, "
+    of = f" of {result.rows}" if result.rows != s["meshes"] else ""
+    lines.append(f"{s['meshes']}{of} meshes: {c['ok']} ok, {c['rejected']} rejected, "
                  f"{c['failed']} failed, {c['missing']} missing, {c['invalid']} invalid rows; "
                  f"{result.cached} up to date, {result.ran} computed in {result.seconds:.1f} s"
                  f"{rate} on {result.workers} workers ({result.threads} threads)")

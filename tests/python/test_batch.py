@@ -23,9 +23,12 @@ import pytest
 import globe
 from globe import batch_manifest, batch_store  # pure Python, no extension needed
 
-# The runs need the compiled module (the pure-Python inputs/store tests do not).
-needs_module = pytest.mark.skipif(not hasattr(globe, "remesh"),
-                                  reason="the globe extension (globe._core) is not built")
+# The runs need the compiled module (the pure-Python inputs/store tests do not), and start Dask
+# clusters: they are CTest's `python_batch` (label batch), which sets GLOBE_BATCH_TESTS=1, not
+# part of the `python` suite that collects this folder too.
+needs_module = pytest.mark.skipif(
+    not hasattr(globe, "remesh") or os.environ.get("GLOBE_BATCH_TESTS") != "1",
+    reason="Dask runs: set GLOBE_BATCH_TESTS=1 (ctest -L batch) with the globe extension built")
 
 ROOT = pathlib.Path(os.environ.get("GLOBE_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 SHARED_MODELS = ROOT.parent.parent / "shared" / "models"
