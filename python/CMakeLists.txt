@@ -61,3 +61,18 @@ if(GLOBE_BUILD_TESTS)
   set_tests_properties(python PROPERTIES LABELS python TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GLOBE_CLI=$<TARGET_FILE:globe_cli>;GLOBE_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endif()
+
+# globe batch (python/globe/batch*.py) on Dask: its cluster runs are their own tests (label
+# batch; `long` for every shared model), so that the `python` suite above skips them.
+if(GLOBE_BUILD_TESTS)
+  set(GLOBE_BATCH_TEST_ENV
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GLOBE_CLI=$<TARGET_FILE:globe_cli>;GLOBE_SOURCE_DIR=${CMAKE_SOURCE_DIR};GLOBE_BATCH_TESTS=1")
+  add_test(NAME python_batch COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    ${CMAKE_SOURCE_DIR}/tests/python/test_batch.py ${CMAKE_SOURCE_DIR}/tests/python/test_batch_faults.py)
+  set_tests_properties(python_batch PROPERTIES LABELS batch TIMEOUT 900
+    ENVIRONMENT "${GLOBE_BATCH_TEST_ENV}")
+  add_test(NAME python_batch_every_model COMMAND ${Python_EXECUTABLE} -m pytest -q
+    -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python/test_batch.py -k every_shared_model)
+  set_tests_properties(python_batch_every_model PROPERTIES LABELS "batch;long" TIMEOUT 3600
+    ENVIRONMENT "${GLOBE_BATCH_TEST_ENV};GLOBE_LONG_TESTS=1")
+endif()

@@ -392,3 +392,24 @@ def test_batch_output_equals_a_direct_remesh(subset_run):
     assert G.dtype == image.positions.dtype and np.array_equal(G, image.positions)
     rec = json.loads((subset_run["out"] / "knight" / "batch.json").read_text())
     assert rec["variants"][0]["report"]["psnr_db"] == pytest.approx(image.psnr_db, abs=0)
+
+
+def test_cli_hands_batch_over_to_the_package_next_to_it(tmp_path):
+    """`globe batch` (C++) runs this package's runner, found from the executable's location
+    (PYTHONPATH cleared), and its errors are one line with exit status 1."""
+    exe = os.environ.get("GLOBE_CLI")
+    if not exe or not pathlib.Path(exe).exists():
+        pytest.skip("the globe CLI is not built (set GLOBE_CLI)")
+    if not (pathlib.Path(exe).resolve().parent.parent / "python" / "globe" / "batch.py").exists():
+        pytest.skip("GLOBE_CLI is not in a build tree with the package in ../python")
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    h = subprocess.run([exe, "batch", "--help"], capture_output=True, text=True, env=env)
+    assert h.returncode == 0 and h.stdout.startswith("usage: globe batch "), h.stderr
+    assert "--scheduler" in h.stdout and "--threads-per-worker" in h.stdout
+    e = subprocess.run([exe, "batch", str(tmp_path / "nothing"), "-o", str(tmp_path / "o")],
+                       capture_output=True, text=True, env=env)
+    assert e.returncode == 1
+    assert e.stderr == f"globe: error: {tmp_path / 'nothing'}: no such file or folder; pass a " \
+                       f"folder of meshes or a manifest (.csv, .jsonl)\n"
+    u = subprocess.run([exe, "batch", str(tmp_path)], capture_output=True, text=True, env=env)
+    assert u.returncode == 1 and u.stderr.count("\n") == 1 and "-o/--output" in u.stderr
