@@ -105,6 +105,15 @@ def run_mesh(task: dict[str, Any]) -> dict[str, Any]:
         rec["input_bytes"] = len(data)
         del data
         report = _pipeline(path, task["options"], out, _threads(task.get("threads", 0)))
+        if not shipped:
+            # The driver's rename commits the folder; its files must be on disk before that.
+            for p in out.rglob("*"):
+                if p.is_file():
+                    fd = os.open(p, os.O_RDONLY)
+                    try:
+                        os.fsync(fd)
+                    finally:
+                        os.close(fd)
         rec.update(status="ok", error=None, **report)
         if shipped:
             rec["files"] = {p.relative_to(out).as_posix(): p.read_bytes()
