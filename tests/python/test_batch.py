@@ -20,8 +20,8 @@ import time
 import numpy as np
 import pytest
 
-import globe
-from globe import batch_manifest, batch_store  # pure Python, no extension needed
+globe = pytest.importorskip("globe", reason="the globe module is not built (build/python)")
+from globe import batch_manifest, batch_store  # noqa: E402
 
 # The runs need the compiled module (the pure-Python inputs/store tests do not), and start Dask
 # clusters: they are CTest's `python_batch` (label batch), which sets GLOBE_BATCH_TESTS=1, not
