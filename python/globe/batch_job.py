@@ -131,4 +131,5 @@ def run_mesh(task: dict[str, Any]) -> dict[str, Any]:
         if local is not None:
             shutil.rmtree(local, ignore_errors=True)
     rec["seconds"] = time.perf_counter() - start
+    rec["ended"] = time.time()  # on the worker's clock (Unix seconds)
     return rec

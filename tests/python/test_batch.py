@@ -41,7 +41,7 @@ SUBSET = ["knight.obj", "cow.obj", "spot.obj", "dinosaur-4k.obj", "with-holes/kn
           "not-genus0/eight.obj", "not-genus0/cow-pinched.obj"]
 FAST = ["-n", "16", "--effort", "0", "--samples", "20000"]
 # Fields that differ between two runs of the same mesh (timings, who ran it, where).
-VOLATILE = {"seconds", "finished", "worker", "cached", "input_mtime_ns", "traceback", "outputs",
+VOLATILE = {"seconds", "finished", "ended", "worker", "cached", "input_mtime_ns", "traceback", "outputs",
             "threads", "row"}
 
 

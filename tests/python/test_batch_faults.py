@@ -89,8 +89,8 @@ def test_killed_worker_reruns_its_mesh_elsewhere(subset_run, tmp_path):
         assert len(journal_names(out)) <= total - 3, "too late to kill a busy worker"
         victims = wait_for(lambda: worker_processes(driver), 30, "the worker processes")
         victim = victims[0]
-        before_kill = set(journal_names(out))
         victim.send_signal(signal.SIGKILL)
+        killed_at = time.time()
         victim.wait(10)
         j = finish(driver)
     finally:
@@ -98,8 +98,9 @@ def test_killed_worker_reruns_its_mesh_elsewhere(subset_run, tmp_path):
             driver.kill()
     assert j["summary"]["computed"] == total and j["summary"]["failed"] == 0
     # Nothing is credited to the killed worker but what it finished before its death.
-    by_victim = {r["name"] for r in j["results"] if r["worker"].endswith(f":{victim.pid}")}
-    assert by_victim <= before_kill | {journal_names(out)[len(before_kill)]}
+    for r in j["results"]:
+        if r.get("worker", "").endswith(f":{victim.pid}"):
+            assert r["ended"] <= killed_at, r["name"]
     check_against_clean(out, subset_run)
 
 
