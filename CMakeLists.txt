@@ -39,7 +39,7 @@ endif()
 
 # ---- the library: one static library per pipeline stage (src/<stage>/*.cpp, globbed so a stage
 # can grow without touching this file), linked in dependency order; globe::globe is all of them.
-set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh morph)
+set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh smooth morph)
 set(GLOBE_DEPS_core)
 set(GLOBE_DEPS_mesh core)
 set(GLOBE_DEPS_pm mesh)
@@ -48,6 +48,7 @@ set(GLOBE_DEPS_domain sphere)
 set(GLOBE_DEPS_gim domain)
 set(GLOBE_DEPS_metrics mesh)
 set(GLOBE_DEPS_remesh gim metrics)
+set(GLOBE_DEPS_smooth remesh)
 set(GLOBE_DEPS_morph remesh)
 add_library(globe INTERFACE)
 add_library(globe::globe ALIAS globe)
@@ -70,6 +71,9 @@ foreach(stage ${GLOBE_STAGES})
 endforeach()
 # morph.glb (morph/morphable.h) is written through Debian's tinygltf shared library.
 target_link_libraries(globe_morph PRIVATE TinyGLTF::TinyGLTF)
+
+# The smooth stage's GLSL evaluator (shaders/*.glsl, embedded into globe_smooth).
+add_subdirectory(shaders)
 
 # The optimized domain maps (data/domain_maps/*.gdm, made by scripts/make-domain-maps) are
 # compiled into globe_domain, so an installed or moved library never looks for a source tree.
