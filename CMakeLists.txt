@@ -30,7 +30,7 @@ target_compile_options(globe_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
 
 # ---- the library: one static library per pipeline stage (src/<stage>/*.cpp, globbed so a stage
 # can grow without touching this file), linked in dependency order; globe::globe is all of them.
-set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh)
+set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh render)
 set(GLOBE_DEPS_core)
 set(GLOBE_DEPS_mesh core)
 set(GLOBE_DEPS_pm mesh)
@@ -39,6 +39,7 @@ set(GLOBE_DEPS_domain sphere)
 set(GLOBE_DEPS_gim domain)
 set(GLOBE_DEPS_metrics mesh)
 set(GLOBE_DEPS_remesh gim metrics)
+set(GLOBE_DEPS_render remesh)
 add_library(globe INTERFACE)
 add_library(globe::globe ALIAS globe)
 foreach(stage ${GLOBE_STAGES})
@@ -54,6 +55,34 @@ foreach(stage ${GLOBE_STAGES})
   target_compile_definitions(globe_${stage} PUBLIC GLOBE_VERSION="${PROJECT_VERSION}")
   target_link_libraries(globe INTERFACE globe_${stage})
 endforeach()
+# glTF writing (mesh/io.h, .glb) goes through Debian's tinygltf shared library.
+target_link_libraries(globe_mesh PRIVATE TinyGLTF::TinyGLTF)
+
+# `globe view` pages embed three.js, compiled into globe_render from the npm package that
+# scripts/setup installs into web/node_modules (web/package-lock.json), so that an installed
+# globe writes self-contained pages without node or a network. Without it globe view says how
+# to get it; everything else builds and works.
+set(GLOBE_THREE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules/three" CACHE PATH
+  "three.js npm package (build/three.module.min.js) embedded into globe view pages")
+set(_three_module "${GLOBE_THREE_DIR}/build/three.module.min.js")
+set(_orbit_controls "${GLOBE_THREE_DIR}/examples/jsm/controls/OrbitControls.js")
+if(NOT EXISTS "${_three_module}" OR NOT EXISTS "${_orbit_controls}")
+  message(WARNING "three.js not found in ${GLOBE_THREE_DIR}: `globe view` will be unavailable "
+    "(run scripts/setup, or `npm ci` in web/, then re-run cmake)")
+  set(_three_module "")
+  set(_orbit_controls "")
+endif()
+set(_viewer_assets "${CMAKE_CURRENT_BINARY_DIR}/generated/render/viewer_assets.cpp")
+add_custom_command(OUTPUT "${_viewer_assets}"
+  COMMAND ${CMAKE_COMMAND} -DTHREE_MODULE=${_three_module} -DORBIT_CONTROLS=${_orbit_controls}
+    -DPAGE=${CMAKE_CURRENT_SOURCE_DIR}/web/viewer.html -DOUT=${_viewer_assets}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_viewer.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_viewer.cmake
+    ${CMAKE_CURRENT_SOURCE_DIR}/web/viewer.html ${_three_module} ${_orbit_controls}
+  COMMENT "Embedding three.js and the viewer page")
+target_sources(globe_render PRIVATE "${_viewer_assets}")
+# One string literal per asset: far beyond ISO C++'s minimum that -Wpedantic warns about.
+set_source_files_properties("${_viewer_assets}" PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
 
 # The optimized domain maps are read from the source tree (the one file that needs its path, so
 # that every other translation unit compiles to the same command line in any checkout).

@@ -7,5 +7,6 @@ foreach(src ${GLOBE_BENCH_SOURCES})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   target_link_libraries(${name} PRIVATE globe::globe benchmark::benchmark globe_warnings)
   target_compile_definitions(${name} PRIVATE
-    GLOBE_SHARED_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/models")
+    GLOBE_SHARED_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/models"
+    GLOBE_SOURCE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data")
 endforeach()

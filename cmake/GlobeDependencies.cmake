@@ -18,6 +18,7 @@ globe_require(nlohmann_json nlohmann-json3-dev)
 globe_require(CLI11 libcli11-dev)
 globe_require(TBB libtbb-dev)
 globe_require(Threads libc6-dev)
+globe_require(TinyGLTF libtinygltf-dev)
 
 # OpenMesh ships no CMake config on Debian; find headers and libraries directly.
 find_path(OPENMESH_INCLUDE_DIR OpenMesh/Core/Mesh/TriMeshT.hh)

@@ -41,3 +41,6 @@ foreach(dir ${GLOBE_TEST_STAGES})
   endif()
   gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${stage})
 endforeach()
+
+# Browser and glTF-validator tests (node + chromium; tests/browser/CMakeLists.txt).
+add_subdirectory(browser)

@@ -7,6 +7,7 @@
 
 #include "cli_common.h"
 #include "globe/remesh/lod.h"
+#include "globe/render/figures.h"
 
 namespace globe::cli {
 
@@ -21,6 +22,7 @@ struct LodArgs {
 void run_lod(const LodArgs& a) {
   const LodFolderResult r =
       lod_geometry_image_folder(a.input, a.output, make_progress_printer(a.common.quiet));
+  write_picture(std::filesystem::path(a.output) / "lod.png", lod_strip(r.levels));  // the strip
   if (a.common.json) {
     print_json(r.report());
   } else {

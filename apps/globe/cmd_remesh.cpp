@@ -20,6 +20,7 @@
 #include "globe/mesh/io.h"
 #include "globe/mesh/validate.h"
 #include "globe/remesh/remesh.h"
+#include "globe/render/figures.h"
 #include "globe/sphere/parametrize.h"
 #include "pipeline_input.h"
 
@@ -219,6 +220,7 @@ void run_remesh(const RemeshArgs& a) {
   prepared.beside_metrics = [&](const RemeshResult& partial) {
     Stopwatch w;
     write_remesh_files(a.output, partial);
+    write_remesh_views(a.output, mesh, sphere, partial);  // remesh.png, sphere.png, remesh.glb
     seconds_write = w.seconds();
     remesh_boundary_loops = static_cast<Index>(find_boundary_loops(partial.remesh.mesh).size());
   };

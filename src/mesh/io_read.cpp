@@ -1044,6 +1044,7 @@ MeshFormat format_from_extension(const fs::path& path) {
   if (ext == ".off") return MeshFormat::Off;
   if (ext == ".ply") return MeshFormat::Ply;
   if (ext == ".stl") return MeshFormat::Stl;
+  if (ext == ".glb") return MeshFormat::Glb;
   throw_invalid_input(path.string() + ": unknown mesh format '" + ext +
                       "' (use .obj, .off, .ply or .stl)");
 }
@@ -1054,6 +1055,10 @@ Mesh parse_mesh(std::string_view bytes, MeshFormat format, const std::string& na
   ReadReport local;
   ReadReport& rep = report ? *report : local;
   rep = ReadReport{};
+  if (format == MeshFormat::Glb)
+    throw_invalid_input(name +
+                        ": globe writes glTF (.glb) but does not read it; convert it to "
+                        ".obj, .off, .ply or .stl");
   if (detail::is_blank(bytes)) fail(name, "empty file");
   if (format != MeshFormat::Stl && format != MeshFormat::Ply && detail::looks_binary(bytes))
     fail(name, "not a mesh file (binary data)");
@@ -1071,6 +1076,7 @@ Mesh parse_mesh(std::string_view bytes, MeshFormat format, const std::string& na
     case MeshFormat::Stl:
       mesh = parse_stl(bytes, name, options, rep);
       break;
+    case MeshFormat::Glb:  // rejected above
     case MeshFormat::Auto:
       throw_invalid_input(name + ": parse_mesh needs an explicit format");
   }

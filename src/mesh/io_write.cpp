@@ -3,6 +3,7 @@
 // never leaves a partial file.
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <charconv>
 #include <cstring>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include "globe/core/atomic_file.h"
 #include "globe/core/error.h"
 #include "globe/mesh/io.h"
+#include "mesh/detail/gltf_write.h"
 
 namespace globe {
 
@@ -269,6 +271,17 @@ std::string format_stl(const Mesh& mesh) {
 
 }  // namespace
 
+MeshFormat parse_mesh_format(const std::string& name) {
+  std::string n = name;
+  for (char& c : n) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (n == "obj") return MeshFormat::Obj;
+  if (n == "off") return MeshFormat::Off;
+  if (n == "ply") return MeshFormat::Ply;
+  if (n == "stl") return MeshFormat::Stl;
+  if (n == "glb" || n == "gltf") return MeshFormat::Glb;
+  throw_invalid_input("unknown mesh format '" + name + "' (use obj, off, ply, stl or glb)");
+}
+
 void write_mesh(const Mesh& mesh, const fs::path& path, const WriteOptions& options) {
   const std::string name = path.string();
   const MeshFormat format =
@@ -277,6 +290,8 @@ void write_mesh(const Mesh& mesh, const fs::path& path, const WriteOptions& opti
   if (format != MeshFormat::Ply && !options.vertex_properties.empty()) {
     throw_invalid_input(name + ": extra vertex properties can only be written to PLY");
   }
+  if (format != MeshFormat::Glb && !options.gltf_texture_png.empty())
+    throw_invalid_input(name + ": a texture can only be embedded in glTF (.glb)");
   std::string bytes;
   switch (format) {
     case MeshFormat::Obj:
@@ -290,6 +305,9 @@ void write_mesh(const Mesh& mesh, const fs::path& path, const WriteOptions& opti
       break;
     case MeshFormat::Stl:
       bytes = format_stl(mesh);
+      break;
+    case MeshFormat::Glb:
+      bytes = detail::format_glb(mesh, options);
       break;
     case MeshFormat::Auto:
       break;

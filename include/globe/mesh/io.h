@@ -1,5 +1,5 @@
 // Mesh file input/output: OBJ, OFF, PLY (ascii, binary little/big endian) and STL (ascii/binary)
-// into a globe::Mesh, and OBJ/OFF/PLY (+ binary STL) out. Readers keep the raw face list exactly
+// into a globe::Mesh, and OBJ/OFF/PLY, binary STL and glTF 2.0 binary (.glb, via tinygltf) out. Readers keep the raw face list exactly
 // as the file has it (no silent repair of non-manifold input) so that analysis (mesh/analysis.h)
 // and validation (mesh/validate.h) can *report* problems; see docs/mesh.md for why. Polygons are
 // fan-triangulated (noted in ReadReport). Every writer goes through write_file_atomically.
@@ -16,8 +16,13 @@
 
 namespace globe {
 
-/// File formats; Auto chooses from the path extension (.obj .off .ply .stl, case-insensitive).
-enum class MeshFormat { Auto, Obj, Off, Ply, Stl };
+/// File formats; Auto chooses from the path extension (.obj .off .ply .stl .glb,
+/// case-insensitive). Glb (glTF 2.0 binary) is written, not read.
+enum class MeshFormat { Auto, Obj, Off, Ply, Stl, Glb };
+
+/// The format named `name` (obj, off, ply, stl, glb; a --format value). Throws
+/// globe::Error(InvalidInput) naming the accepted names.
+MeshFormat parse_mesh_format(const std::string& name);
 
 /// Per-vertex scalar channels by name, each with exactly #V values (e.g. "sx", "sy", "sz").
 using VertexProperties = std::map<std::string, std::vector<double>>;
@@ -65,6 +70,11 @@ struct WriteOptions {
   VertexProperties vertex_properties = {};
   /// Significant digits for ascii coordinates (17 round-trips doubles; 9 round-trips floats).
   int precision = 17;
+  /// glTF only: PNG bytes embedded as the material's base-colour texture, mapped by the mesh's
+  /// texcoords (which must then be present; v up, as in OBJ/PLY: flipped to glTF's top-left
+  /// origin). Empty: no texture. glTF stores float32 positions (relative to the bounding-box
+  /// centre, the node's translation), unit float normals, colors and texcoords when present.
+  std::string gltf_texture_png = {};
 };
 
 /// Reads a triangle mesh. `mesh.name` is set to the file name. Faces keep the file's vertex order

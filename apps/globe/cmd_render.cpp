@@ -1,0 +1,93 @@
+// `globe render (MESH | DIR) -o picture.png [--view V] [--size WxH] [--wireframe] [--flat]`:
+// a shaded picture of a mesh, or of the remesh in a `globe remesh` output directory
+// (render/figures.h, render_file).
+#include <cstdio>
+#include <memory>
+
+#include "cli_common.h"
+#include "globe/core/error.h"
+#include "globe/render/figures.h"
+
+namespace globe::cli {
+
+namespace {
+
+struct RenderArgs {
+  std::string input;
+  std::string output;
+  std::string view = "default";
+  std::string size = "1024x1024";
+  double fov = 0.0;
+  bool wireframe = false;
+  bool flat = false;
+  int supersample = RenderOptions{}.supersample;
+  CommonFlags common;
+};
+
+// "W", "WxH" or "W×H".
+void parse_size(const std::string& text, int& w, int& h) {
+  std::string t = text;
+  const std::string times = "\u00d7";
+  if (auto p = t.find(times); p != std::string::npos) t.replace(p, times.size(), "x");
+  int a = 0, b = 0;
+  char x = 0, rest = 0;
+  const int got = std::sscanf(t.c_str(), "%d%c%d%c", &a, &x, &b, &rest);
+  if (got == 1) b = a;
+  if (!(got == 1 || (got == 3 && (x == 'x' || x == 'X'))) || a < 1 || b < 1 || a > 16384 ||
+      b > 16384)
+    throw_invalid_input("--size '" + text +
+                        "': use WIDTHxHEIGHT in pixels (1 ... 16384), e.g. "
+                        "1024x768, or one number for a square");
+  w = a;
+  h = b;
+}
+
+void run_render(const RenderArgs& a) {
+  RenderOptions o;
+  parse_size(a.size, o.width, o.height);
+  o.view = parse_view(a.view);
+  o.view.fov_degrees = a.fov;
+  o.wireframe = a.wireframe;
+  o.shading = a.flat ? Shading::Flat : Shading::Smooth;
+  o.supersample = a.supersample;
+  const RenderResult r = render_file(a.input, a.output, o);
+  if (a.common.json) {
+    print_json({{"input", a.input},
+                {"output", a.output},
+                {"width", r.picture.width},
+                {"height", r.picture.height},
+                {"drawn_faces", r.drawn_faces},
+                {"covered_pixels", r.covered_pixels},
+                {"seconds", r.seconds}});
+  } else if (!a.common.quiet) {
+    std::printf("%s -> %s (%dx%d, %d faces drawn, %.3f s)\n", a.input.c_str(), a.output.c_str(),
+                r.picture.width, r.picture.height, r.drawn_faces, r.seconds);
+  }
+}
+
+}  // namespace
+
+void register_render_command(CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  auto* sub = app.add_subcommand(
+      "render", "Render a mesh, or the remesh of a `globe remesh` output directory, to PNG");
+  sub->add_option("input", args->input, "Mesh file (OBJ, OFF, PLY, STL) or DIR of globe remesh")
+      ->required();
+  sub->add_option("-o,--output", args->output, "Output picture (PNG)")->required();
+  sub->add_option("--view", args->view,
+                  "Camera: default (30,20), front, back, left, right, top, bottom or "
+                  "AZIMUTH,ELEVATION in degrees (y up)");
+  sub->add_option("--size", args->size, "Picture size WIDTHxHEIGHT (default 1024x1024)");
+  sub->add_option("--fov", args->fov,
+                  "Perspective vertical field of view in degrees (default 0: orthographic)")
+      ->check(CLI::Range(0.0, 120.0));
+  sub->add_flag("--wireframe", args->wireframe, "Draw the triangles' edges");
+  sub->add_flag("--flat", args->flat, "Flat shading (one normal per face)");
+  sub->add_option("--supersample", args->supersample,
+                  "Samples per pixel along each axis, 1-4 (default 2: smooth edges)")
+      ->check(CLI::Range(1, 4));
+  add_common_flags(sub, args->common);
+  sub->callback([args] { run_render(*args); });
+}
+
+}  // namespace globe::cli
