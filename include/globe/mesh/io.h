@@ -1,9 +1,10 @@
 // Mesh file input/output: OBJ, OFF, PLY (ascii, binary little/big endian) and STL (ascii/binary)
-// into a globe::Mesh, and OBJ/OFF/PLY, binary STL and glTF 2.0 binary (.glb, via tinygltf) out. Readers keep the raw face list exactly
-// as the file has it (no silent repair of non-manifold input) so that analysis (mesh/analysis.h)
-// and validation (mesh/validate.h) can *report* problems; see docs/mesh.md for why. Polygons are
-// fan-triangulated (noted in ReadReport). Every writer goes through write_file_atomically.
-// Not a paper section: the pipeline entry that every stage of Praun & Hoppe 2003 starts from.
+// into a globe::Mesh, and OBJ/OFF/PLY, binary STL and glTF 2.0 binary (.glb, via tinygltf) out.
+// Readers keep the raw face list exactly as the file has it (no silent repair of non-manifold
+// input) so that analysis (mesh/analysis.h) and validation (mesh/validate.h) can *report* problems;
+// see docs/mesh.md for why. Polygons are fan-triangulated (noted in ReadReport). Every writer goes
+// through write_file_atomically. Not a paper section: the pipeline entry that every stage of Praun
+// & Hoppe 2003 starts from.
 #pragma once
 
 #include <filesystem>
