@@ -5,6 +5,9 @@
 
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
+#include "globe/domain/domain.h"
+#include "globe/domain/domain_map.h"
+#include "globe/gim/domain_grid.h"
 #include "globe/mesh/io.h"
 
 namespace globe {
@@ -28,7 +31,81 @@ float wire_width_for(const Mesh& mesh, int panel_size) {
   return faces_per_pixel > 0.02 ? 0.5f : 1.0f;
 }
 
+Vec3f domain_face_color(int k) {
+  static const Vec3f pal[8] = {{0.95f, 0.55f, 0.45f}, {0.55f, 0.8f, 0.5f},  {0.5f, 0.65f, 0.95f},
+                               {0.95f, 0.85f, 0.4f},  {0.75f, 0.55f, 0.9f}, {0.45f, 0.85f, 0.85f},
+                               {0.9f, 0.6f, 0.8f},    {0.7f, 0.7f, 0.6f}};
+  return pal[k % 8];
+}
+
 }  // namespace
+
+Picture domain_figure(DomainType type, int n, const FigureOptions& options) {
+  const DomainGrid g = make_domain_grid(type, n);
+  const std::vector<Face> tris = grid_triangles(g);
+  const DomainPolyhedron poly = domain_polyhedron(type, 4);
+  std::vector<Vec3f> tri_color(tris.size());
+  for (std::size_t k = 0; k < tris.size(); ++k) {
+    const Vec3 c = (g.points[tris[k][0]] + g.points[tris[k][1]] + g.points[tris[k][2]]) / 3;
+    Vec3 bary;
+    const Index f = locate_on_polyhedron(poly, c, bary);
+    tri_color[k] = domain_face_color(type == DomainType::Cube ? f / 4 : f);
+  }
+  const SurfaceColor by_face = [&tri_color](Index f, const Vec3f&) { return tri_color[f]; };
+
+  // Panel 1: the unfolded grid in the plane (image rows up), one vertex per triangle corner so
+  // that the tetrahedron's wrapped last column can be drawn at its own place.
+  Mesh flat;
+  flat.name = domain_name(type) + " grid";
+  for (const Face& t : tris) {
+    std::array<Vec3, 3> p;
+    for (int k = 0; k < 3; ++k) {
+      const Index s = t[k];
+      const int c = s / (g.width * g.height), r = s % (g.width * g.height);
+      const double i = r % g.width, j = r / g.width;
+      if (type == DomainType::Cube)
+        p[k] = Vec3((c % 3) * (n + 2) + i, -(c / 3) * (n + 2) + (n - j), 0);
+      else if (type == DomainType::Tetrahedron)
+        p[k] = Vec3(i, n / 2.0 - j, 0);
+      else
+        p[k] = Vec3(i, j, 0);
+    }
+    if (type == DomainType::Tetrahedron)  // the last column wraps to column 0: draw it at 2n
+      for (Vec3& q : p)
+        if (std::max({p[0].x(), p[1].x(), p[2].x()}) - q.x() > n) q.x() = 2.0 * n;
+    const Index b = flat.n_vertices();
+    for (const Vec3& q : p) flat.positions.push_back(q);
+    // CCW seen from +z, whatever the grid's own orientation.
+    const bool ccw = (p[1] - p[0]).cross(p[2] - p[0]).z() > 0;
+    flat.faces.push_back(ccw ? Face{b, b + 1, b + 2} : Face{b, b + 2, b + 1});
+  }
+  RenderOptions o = panel(options);
+  o.view = parse_view("front");
+  o.shading = Shading::Flat;
+  o.wireframe = true;
+  o.wire_width = 0.7f;
+  o.surface_color = by_face;
+  std::vector<Picture> panels;
+  panels.push_back(render_mesh(flat, o).picture);
+
+  // Panels 2 and 3: the samples on the sphere, gnomonic and optimized maps.
+  for (DomainMapKind kind : {DomainMapKind::Gnomonic, DomainMapKind::Optimized}) {
+    const DomainMap map(type, {.kind = kind});
+    Mesh sphere;
+    sphere.positions = grid_sphere_points(g, map);
+    sphere.faces = tris;
+    sphere.normals = sphere.positions;
+    RenderOptions s = panel(options);
+    s.frame = {Vec3::Zero(), 1.0};
+    s.view = options.view;
+    s.wireframe = true;
+    s.wire_width = 0.7f;
+    s.surface_color = by_face;
+    s.cull_back_faces = true;
+    panels.push_back(render_mesh(sphere, s).picture);
+  }
+  return side_by_side(panels, options.gap);
+}
 
 Picture remesh_figure(const Mesh& input, const Mesh& remesh, const FigureOptions& options) {
   RenderOptions o = panel(options);

@@ -48,7 +48,8 @@ execFileSync(globe, ['view', dir, '-o', page_path, '--quiet'], { stdio: 'inherit
 
 let failures = 0;
 function check(name, ok, detail) {
-  console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? ': ' + detail : ''}`);
+  const t = ((Date.now() - started) / 1000).toFixed(1);
+  console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? ': ' + detail : ''} [${t} s]`);
   if (!ok) ++failures;
 }
 
@@ -111,8 +112,12 @@ try {
   const act = async (action) => {
     const f = await page.evaluate(() => Number(document.body.dataset.frames || 0));
     await action();
-    await page.waitForFunction((f0) => Number(document.body.dataset.frames || 0) > f0,
-                               { timeout: 20000 }, f);
+    try {
+      await page.waitForFunction((f0) => Number(document.body.dataset.frames || 0) > f0,
+                                 { timeout: 20000 }, f);
+    } catch {
+      problems.push('no frame drawn after an action');
+    }
   };
   const shot = async (name, file) =>
     (await page.$('#view-' + name)).screenshot({ path: path.join(artifacts, file) });

@@ -36,6 +36,12 @@ Picture sphere_figure(const Mesh& input, std::span<const Vec3> sphere_points,
 /// the finest level.
 Picture lod_strip(std::span<const LodLevel> levels, const FigureOptions& options = {});
 
+/// A remeshing domain (§4, Table 2; docs/images/domain-*.png): left, the unfolded sample grid
+/// (the cube's 6 charts in a 3 × 2 block), each triangle coloured by its domain face; middle and
+/// right, the samples on the sphere under the gnomonic and the optimized D → S maps, with the
+/// grid's edges. Throws what the domain maps throw (IoError for a missing optimized map).
+Picture domain_figure(DomainType type, int n, const FigureOptions& options = {});
+
 struct RemeshViewsOptions {
   FigureOptions figure = {};
   bool pictures = true;  ///< write remesh.png and sphere.png
