@@ -44,3 +44,5 @@ endforeach()
 
 # Browser and glTF-validator tests (node + chromium; tests/browser/CMakeLists.txt).
 add_subdirectory(browser)
+# tests/install: the installed package works on its own (label install).
+add_subdirectory(install)
