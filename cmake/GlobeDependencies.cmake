@@ -40,5 +40,6 @@ set_target_properties(globe_thirdparty_public PROPERTIES EXPORT_NAME thirdparty_
 
 add_library(globe_thirdparty_private INTERFACE)
 target_compile_definitions(globe_thirdparty_private INTERFACE _USE_MATH_DEFINES)
-target_link_libraries(globe_thirdparty_private INTERFACE globe::cholmod globe::tinyexr globe::stb)
+target_link_libraries(globe_thirdparty_private INTERFACE globe::cholmod globe::tinyexr globe::stb
+  globe::tinygltf)
 set_target_properties(globe_thirdparty_private PROPERTIES EXPORT_NAME thirdparty_private)

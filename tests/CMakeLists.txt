@@ -50,5 +50,7 @@ foreach(dir ${GLOBE_TEST_STAGES})
   gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endforeach()
 
+# Browser and glTF-validator tests (node + chromium; tests/browser/CMakeLists.txt).
+add_subdirectory(browser)
 # tests/install: the installed package works on its own (label install).
 add_subdirectory(install)

@@ -40,4 +40,6 @@ void register_lod_command(CLI::App& app);
 void register_smooth_command(CLI::App& app);
 void register_batch_command(CLI::App& app);
 void register_morph_command(CLI::App& app);
+void register_render_command(CLI::App& app);
+void register_view_command(CLI::App& app);
 }  // namespace globe::cli
