@@ -6,8 +6,7 @@
 
 #include "cli_common.h"
 #include "globe/core/error.h"
-#include "globe/mesh/io.h"
-#include "globe/metrics/compare.h"
+#include "globe/metrics/compare_job.h"
 
 namespace globe::cli {
 
@@ -21,28 +20,12 @@ struct CompareArgs {
 };
 
 void run_compare(const CompareArgs& args) {
-  const Mesh a = read_mesh(args.a);
-  const Mesh b = read_mesh(args.b);
-  const CompareResult r = compare_meshes(a, b, {.samples = args.samples, .seed = args.seed},
-                                         make_progress_printer(args.common.quiet));
+  const CompareJobResult job =
+      compare_job(args.a, args.b, {.samples = args.samples, .seed = args.seed},
+                  make_progress_printer(args.common.quiet));
+  const CompareResult& r = job.result;
   if (args.common.json) {
-    nlohmann::json j;
-    j["a"] = args.a;
-    j["b"] = args.b;
-    j["rms_a_to_b"] = r.rms_a_to_b;
-    j["rms_b_to_a"] = r.rms_b_to_a;
-    j["rms_symmetric"] = r.rms_symmetric;
-    j["hausdorff"] = r.hausdorff;
-    j["hausdorff_a_to_b"] = r.hausdorff_a_to_b;
-    j["hausdorff_b_to_a"] = r.hausdorff_b_to_a;
-    j["mean_a_to_b"] = r.mean_a_to_b;
-    j["mean_b_to_a"] = r.mean_b_to_a;
-    j["psnr_db"] = std::isfinite(r.psnr_db) ? nlohmann::json(r.psnr_db) : nlohmann::json(nullptr);
-    j["bbox_diagonal"] = r.bbox_diagonal;
-    j["samples"] = r.samples;
-    j["seed"] = args.seed;
-    j["seconds"] = r.seconds;
-    print_json(j);
+    print_json(job.report());
   } else {
     std::printf("%s vs %s (%lld samples per side, bbox diagonal of A %.6g)\n", args.a.c_str(),
                 args.b.c_str(), static_cast<long long>(r.samples), r.bbox_diagonal);

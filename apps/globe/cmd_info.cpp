@@ -1,11 +1,10 @@
-// `globe info MESH [--json]`: reads a mesh and reports its topology and quality (mesh/analysis.h).
+// `globe info MESH [--json]`: reads a mesh and reports its topology and quality (mesh/info_job.h).
 // The JSON keys are those of issue 2 (vertices, faces, edges, components, ...) plus extras.
 #include <cstdio>
 
 #include "cli_common.h"
 #include "globe/core/error.h"
-#include "globe/mesh/analysis.h"
-#include "globe/mesh/io.h"
+#include "globe/mesh/info_job.h"
 
 namespace globe::cli {
 
@@ -15,49 +14,6 @@ struct InfoArgs {
   std::string input;
   CommonFlags common;
 };
-
-nlohmann::json info_json(const MeshInfo& info, const ReadReport& rep, const Mesh& mesh,
-                         const std::string& path) {
-  nlohmann::json j;
-  j["file"] = path;
-  j["format"] = rep.format;
-  j["vertices"] = info.vertices;
-  j["faces"] = info.faces;
-  j["edges"] = info.edges;
-  j["components"] = info.components;
-  j["component_sizes"] = info.component_sizes;
-  j["boundary_loops"] = info.boundary_loops;
-  j["boundary_loop_lengths"] = info.boundary_loop_lengths;
-  j["boundary_edges"] = info.boundary_edges;
-  j["non_manifold_edges"] = info.non_manifold_edges;
-  j["non_manifold_vertices"] = info.non_manifold_vertices;
-  j["non_manifold_vertex_ids"] = info.non_manifold_vertex_ids;
-  j["duplicate_faces"] = info.duplicate_faces;
-  j["degenerate_faces"] = info.degenerate_faces;
-  j["repeated_index_faces"] = info.repeated_index_faces;
-  j["zero_area_faces"] = info.zero_area_faces;
-  j["unreferenced_vertices"] = info.unreferenced_vertices;
-  j["coincident_vertices"] = info.coincident_vertices;
-  j["consistently_oriented"] = info.consistently_oriented;
-  j["euler_characteristic"] = info.euler_characteristic;
-  j["genus"] = info.genus ? nlohmann::json(*info.genus) : nlohmann::json(nullptr);
-  j["closed_genus0"] = info.is_closed_genus0();
-  j["bbox_diagonal"] = info.bbox_diagonal;
-  j["area"] = info.area;
-  j["signed_volume"] = info.signed_volume;
-  j["min_angle_deg"] = info.min_angle_deg;
-  j["faces_min_angle_below_1deg"] = info.faces_min_angle_below_1deg;
-  j["has_normals"] = mesh.has_normals();
-  j["has_colors"] = mesh.has_colors();
-  j["has_texcoords"] = mesh.has_texcoords();
-  nlohmann::json props = nlohmann::json::array();
-  for (const auto& [name, values] : rep.vertex_properties) props.push_back(name);
-  j["vertex_properties"] = props;
-  j["notes"] = rep.notes;
-  j["read_seconds"] = rep.seconds;
-  j["analysis_seconds"] = info.seconds;
-  return j;
-}
 
 std::string join(const std::vector<Index>& v, std::size_t max_items = 8) {
   std::string s;
@@ -102,13 +58,11 @@ void register_info_command(CLI::App& app) {
   sub->add_option("mesh", args->input, "input mesh (.obj .off .ply .stl)")->required();
   add_common_flags(sub, args->common);
   sub->callback([args] {
-    ReadReport rep;
-    Mesh mesh = read_mesh(args->input, {}, &rep);
-    MeshInfo info = analyze_mesh(mesh);
+    const InfoJobResult r = info_job(args->input);
     if (args->common.json) {
-      print_json(info_json(info, rep, mesh, args->input));
+      print_json(r.report());
     } else {
-      print_summary(info, rep, args->input);
+      print_summary(r.info, r.read, args->input);
     }
   });
 }

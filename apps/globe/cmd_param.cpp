@@ -13,9 +13,7 @@
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
 #include "globe/mesh/io.h"
-#include "globe/mesh/validate.h"
-#include "globe/sphere/param_file.h"
-#include "globe/sphere/parametrize.h"
+#include "globe/sphere/param_job.h"
 #include "pipeline_input.h"
 
 namespace globe::cli {
@@ -68,85 +66,45 @@ Progress make_param_progress(bool quiet, Index n_vertices) {
 }
 
 void run_param(const ParamArgs& a) {
-  Stopwatch total;
   if (a.output.empty()) throw_invalid_input("globe param: -o PREFIX is required");
-  ReadReport rep;
-  const Mesh input = read_mesh(a.input, {}, &rep);
-  // Holes (paper §5) are closed by faces flagged as holes; the added vertices come after the
-  // validated input's, so outputs for the input's vertices are a prefix of the results.
-  const PreparedInput pin = prepare_input(input, a.pipeline.prepare);
-  const Mesh& mesh = pin.mesh;
-
-  SphereParamOptions o;
-  o.effort = a.effort;
-  o.reproducible = a.reproducible;
-  o.threads = a.threads;
-  o.seed = a.seed;
-  o.stretch.hole_face_weight = a.pipeline.hole_weight;
+  ParamJobOptions o;
+  o.prepare = a.pipeline.prepare;
+  o.output_prefix = a.output;
+  o.param.effort = a.effort;
+  o.param.reproducible = a.reproducible;
+  o.param.threads = a.threads;
+  o.param.seed = a.seed;
+  o.param.stretch.hole_face_weight = a.pipeline.hole_weight;
   if (a.method == "paper")
-    o.method = VertexOptimizer::PaperLineSearch;
+    o.param.method = VertexOptimizer::PaperLineSearch;
   else if (a.method != "newton")
     throw_invalid_input("globe param: --method must be 'newton' or 'paper', not '" + a.method +
                         "'");
   if (a.integration == "paper")
-    o.stretch.integration = StretchIntegration::PaperPieces;
+    o.param.stretch.integration = StretchIntegration::PaperPieces;
   else if (a.integration != "exact")
     throw_invalid_input("globe param: --integration must be 'exact' or 'paper', not '" +
                         a.integration + "'");
-  const SphereParamResult r =
-      parametrize_sphere(mesh, o, make_param_progress(a.common.quiet, mesh.n_vertices()));
-
-  const std::vector<std::string> outputs =
-      write_parametrization_files(a.output, input, pin, r.sphere_points);
+  // Read and prepared here (library calls) only so that the progress line can count the closed
+  // mesh's vertices; the job itself is param_job.
+  const Stopwatch total;
+  const Mesh input = read_mesh(a.input);
+  const PreparedInput pin = prepare_input(input, o.prepare);
+  ParamJobResult r =
+      param_job(input, pin, a.input, o, make_param_progress(a.common.quiet, pin.mesh.n_vertices()));
+  r.seconds_total = total.seconds();
   if (a.common.json) {
-    nlohmann::json j;
-    j["file"] = a.input;
-    j["vertices"] = mesh.n_vertices();
-    j["faces"] = mesh.n_faces();
-    j["effort"] = a.effort;
-    j["reproducible"] = a.reproducible;
-    j["method"] = a.method;
-    j["integration"] = a.integration;
-    j["seed"] = a.seed;
-    j["stretch_efficiency"] = r.stretch_efficiency;
-    j["rms_stretch"] = r.rms_stretch;
-    j["linf_stretch"] = r.linf_stretch;
-    j["flipped_triangles"] = r.flipped_triangles;
-    j["min_spherical_area"] = r.min_spherical_area;
-    j["spherical_area"] = r.spherical_area;
-    j["vertex_visits"] = r.vertex_visits;
-    j["global_relaxations"] = r.global_relaxations;
-    j["global_newton_iterations"] = r.global_newton_iterations;
-    j["seconds_newton_hessians"] = r.seconds_newton_hessians;
-    j["seconds_newton_solves"] = r.seconds_newton_solves;
-    j["seconds_insertion"] = r.seconds_insertion;
-    nlohmann::json levels = nlohmann::json::array();
-    for (const SphereParamLevel& l : r.levels)
-      levels.push_back({{"vertices", l.vertices},
-                        {"newton_iterations", l.newton_iterations},
-                        {"healed_vertices", l.healed_vertices},
-                        {"energy_before", l.energy_before},
-                        {"energy_after", l.energy_after},
-                        {"seconds", l.seconds}});
-    j["levels"] = levels;
-    j["converged"] = r.converged;
-    j["seconds_pm"] = r.seconds_pm;
-    j["seconds_param"] = r.seconds_param;
-    j["seconds_total"] = total.seconds();
-    j["threads"] = r.threads;
-    j["outputs"] = outputs;
-    j.update(pin.hole_report());
-    j["notes"] = pin.notes;
-    print_json(j);
+    print_json(r.report());
   } else {
-    std::printf("%s: %d vertices, %d faces\n", a.input.c_str(), mesh.n_vertices(), mesh.n_faces());
+    const SphereParamResult& p = r.result;
+    std::printf("%s: %d vertices, %d faces\n", a.input.c_str(), r.vertices, r.faces);
     std::printf("  stretch efficiency %.4f (rms stretch %.4f, worst L-inf %.3f)\n",
-                r.stretch_efficiency, r.rms_stretch, r.linf_stretch);
+                p.stretch_efficiency, p.rms_stretch, p.linf_stretch);
     std::printf("  embedding: %d flipped triangles, min spherical area %.3g, area/4pi %.9f\n",
-                r.flipped_triangles, r.min_spherical_area, r.spherical_area / kFourPi);
-    std::printf("  seconds: pm %.2f, param %.2f, total %.2f (%d thread%s)\n", r.seconds_pm,
-                r.seconds_param, total.seconds(), r.threads, r.threads == 1 ? "" : "s");
-    std::printf("  wrote %s, %s\n", outputs[0].c_str(), outputs[1].c_str());
+                p.flipped_triangles, p.min_spherical_area, p.spherical_area / kFourPi);
+    std::printf("  seconds: pm %.2f, param %.2f, total %.2f (%d thread%s)\n", p.seconds_pm,
+                p.seconds_param, r.seconds_total, p.threads, p.threads == 1 ? "" : "s");
+    std::printf("  wrote %s, %s\n", r.outputs[0].c_str(), r.outputs[1].c_str());
   }
 }
 

@@ -25,9 +25,9 @@ const int kTetraCorner[4][3][2] = {{{0, 0}, {1, 0}, {0, 1}},
                                    {{2, 0}, {2, 1}, {1, 1}}};
 
 void require_n(int n) {
-  if (n < 1 || n > 4096)
+  if (n < 1 || n > kMaxTessellation)
     throw_invalid_input("domain tessellation n = " + std::to_string(n) +
-                        " is out of range; use 1 <= n <= 4096");
+                        " is out of range; use 1 <= n <= " + std::to_string(kMaxTessellation));
 }
 
 int sgn(double v) {

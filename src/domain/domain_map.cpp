@@ -334,7 +334,7 @@ std::vector<Vec3> read_domain_map_file(const std::filesystem::path& path, Domain
   in.read(reinterpret_cast<char*>(&nn), 4);
   in.read(reinterpret_cast<char*>(&nv), 4);
   if (!in || std::memcmp(magic, kMagic.data(), 4) != 0 || t != static_cast<int>(type) || nn < 1 ||
-      nn > 4096)
+      nn > kMaxTessellation)
     throw_io_error(path.string() + ": not a stored " + domain_name(type) +
                    " domain map (bad header); regenerate it with scripts/make-domain-maps");
   std::vector<Vec3> pts(nv);

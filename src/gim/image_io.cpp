@@ -3,6 +3,7 @@
 #include <tinyexr.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -112,7 +113,12 @@ std::vector<float> read_npy(const std::filesystem::path& path, std::vector<std::
   std::string tok;
   while (std::getline(dims, tok, ',')) {
     if (tok.find_first_not_of(' ') == std::string::npos) continue;
-    shape.push_back(std::stoll(tok));
+    const std::size_t b = tok.find_first_not_of(' '), e = tok.find_last_not_of(' ') + 1;
+    std::int64_t dim = -1;
+    const auto [end, ec] = std::from_chars(tok.data() + b, tok.data() + e, dim);
+    if (ec != std::errc() || end != tok.data() + e || dim < 0)
+      return fail("bad shape entry '" + printable_excerpt(tok) + "'");
+    shape.push_back(dim);
     count *= shape.back();
   }
   const std::size_t offset = 10 + hlen;

@@ -127,7 +127,7 @@ Mesh parse_obj(std::string_view bytes, const std::string& name, const ReadOption
         std::int64_t idx[3] = {0, 0, 0};
         bool has[3] = {false, false, false};
         if (!in.read_int_raw(idx[0])) {
-          fail_at(name, in.line(), "bad face corner '" + std::string(in.token()) + "'");
+          fail_at(name, in.line(), "bad face corner '" + printable_excerpt(in.token()) + "'");
         }
         has[0] = true;
         for (int k = 1; k < 3 && in.peek() == '/'; ++k) {
@@ -288,7 +288,7 @@ Mesh parse_obj(std::string_view bytes, const std::string& name, const ReadOption
   if (ignored_statements > 0) {
     report.notes.push_back(std::to_string(ignored_statements) +
                            " OBJ statements without triangle data ignored (first: '" +
-                           first_ignored + "')");
+                           printable_excerpt(first_ignored) + "')");
   }
   return mesh;
 }
@@ -330,7 +330,7 @@ Mesh parse_off(std::string_view bytes, const std::string& name, const ReadOption
         has_n = true;
         prefix = prefix.substr(1);
       }
-      if (!prefix.empty()) fail(name, "unsupported OFF variant '" + k + "' (only [ST][C][N]OFF)");
+      if (!prefix.empty()) fail(name, "unsupported OFF variant '" + printable_excerpt(k) + "' (only [ST][C][N]OFF)");
       if (in.token() == "BINARY") fail(name, "binary OFF is not supported");
     }
   }
@@ -423,7 +423,7 @@ Mesh parse_off(std::string_view bytes, const std::string& name, const ReadOption
       if (!in.read_int(idx)) {
         if (in.at_eol())
           fail_at(name, in.line(), "face has fewer indices than its count " + std::to_string(n));
-        fail_at(name, in.line(), "bad face index '" + std::string(in.token()) + "'");
+        fail_at(name, in.line(), "bad face index '" + printable_excerpt(in.token()) + "'");
       }
       if (idx < 0 || idx >= nv) {
         fail_at(name, in.line(),
@@ -585,13 +585,13 @@ class PlyReader {
         if (!text_.read_int(i)) {
           double d;
           if (!text_.read_double(d) || d != std::floor(d) || std::fabs(d) > 9e18)
-            fail_at(name_, line(), "expected an integer, got '" + std::string(text_.token()) + "'");
+            fail_at(name_, line(), "expected an integer, got '" + printable_excerpt(text_.token()) + "'");
           i = static_cast<std::int64_t>(d);
         }
         out = static_cast<double>(i);
       } else {
         if (!text_.read_double(out))
-          fail_at(name_, line(), "expected a number, got '" + std::string(text_.token()) + "'");
+          fail_at(name_, line(), "expected a number, got '" + printable_excerpt(text_.token()) + "'");
         // Same value as the binary encoding of this property would give.
         if (t == PlyType::Float32) out = static_cast<double>(to_float(out));
       }
@@ -659,16 +659,16 @@ Mesh parse_ply(std::string_view bytes, const std::string& name, const ReadOption
       else if (f == "binary_big_endian")
         mode = PlyReader::Mode::BinaryBE;
       else
-        fail_at(name, h.line(), "unknown PLY format '" + std::string(f) + "'");
+        fail_at(name, h.line(), "unknown PLY format '" + printable_excerpt(f) + "'");
       have_format = true;
     } else if (key == "element") {
       PlyElement e;
       e.name = std::string(h.token());
       if (!h.read_int(e.count) || e.count < 0)
-        fail_at(name, h.line(), "bad element count for '" + e.name + "'");
+        fail_at(name, h.line(), "bad element count for '" + printable_excerpt(e.name) + "'");
       if (e.count > options.max_elements)
         fail_at(name, h.line(),
-                "element '" + e.name + "' count " + std::to_string(e.count) + " exceeds the limit");
+                "element '" + printable_excerpt(e.name) + "' count " + std::to_string(e.count) + " exceeds the limit");
       elements.push_back(std::move(e));
     } else if (key == "property") {
       if (elements.empty()) fail_at(name, h.line(), "property before any element");
@@ -684,14 +684,14 @@ Mesh parse_ply(std::string_view bytes, const std::string& name, const ReadOption
       } else {
         p.type = ply_type(t);
         if (p.type == PlyType::Invalid)
-          fail_at(name, h.line(), "unknown property type '" + std::string(t) + "'");
+          fail_at(name, h.line(), "unknown property type '" + printable_excerpt(t) + "'");
       }
       p.name = std::string(h.token());
       if (p.name.empty()) fail_at(name, h.line(), "property without a name");
       elements.back().properties.push_back(std::move(p));
     } else if (key == "comment" || key == "obj_info" || key == "end_header") {
     } else {
-      fail_at(name, h.line(), "unknown PLY header line '" + std::string(key) + "'");
+      fail_at(name, h.line(), "unknown PLY header line '" + printable_excerpt(key) + "'");
     }
     h.skip_line();
   }
@@ -734,7 +734,7 @@ Mesh parse_ply(std::string_view bytes, const std::string& name, const ReadOption
           auto got = per > 0 ? static_cast<std::int64_t>(left / per) : 0;
           std::string what = e.name == "vertex" ? "vertices"
                              : e.name == "face" ? "faces"
-                                                : ("'" + e.name + "' elements");
+                                                : ("'" + printable_excerpt(e.name) + "' elements");
           bool lists = false;
           for (const auto& p : e.properties) lists = lists || p.is_list;
           fail(name, "truncated binary PLY (expected " + std::to_string(e.count) + " " + what +
@@ -797,7 +797,7 @@ Mesh parse_ply(std::string_view bytes, const std::string& name, const ReadOption
       auto truncated = [&]() {
         std::string what = is_vertex ? "vertices"
                            : is_face ? "faces"
-                                     : ("'" + e.name + "' elements");
+                                     : ("'" + printable_excerpt(e.name) + "' elements");
         fail(name, std::string(r.ascii() ? "truncated PLY" : "truncated binary PLY") +
                        " (expected " + std::to_string(e.count) + " " + what + ", got " +
                        std::to_string(i) + ")");
@@ -1002,11 +1002,11 @@ Mesh parse_stl_ascii(std::string_view bytes, const std::string& name, const Read
       mesh.faces.push_back(f);
       in_facet = false;
     } else if (key == "solid" || key == "endsolid") {
-      if (in_facet) fail_at(name, in.line(), "'" + std::string(key) + "' inside a facet");
+      if (in_facet) fail_at(name, in.line(), "'" + printable_excerpt(key) + "' inside a facet");
     } else if (key == "outer" || key == "endloop") {
     } else {
       fail_at(name, in.line(),
-              "unexpected text in ASCII STL '" + std::string(key.substr(0, 40)) + "'");
+              "unexpected text in ASCII STL '" + printable_excerpt(key) + "'");
     }
     in.skip_line();
     if (static_cast<std::int64_t>(mesh.faces.size()) > options.max_elements)

@@ -28,14 +28,34 @@ SphereParamOptions remesh_param_options(const RemeshOptions& options, SpherePara
   return base;
 }
 
+int default_n(DomainType domain) {
+  switch (domain) {
+    case DomainType::Tetrahedron:
+      return 181;
+    case DomainType::Cube:
+      return 104;
+    case DomainType::Octahedron:
+    case DomainType::FlatOctahedron:
+      break;
+  }
+  return 128;
+}
+
+int RemeshOptions::resolved_n() const {
+  const int m = n == 0 ? default_n(domain) : n;
+  if (m < 1 || m > kMaxN)
+    throw_invalid_input("remesh: n must be in [1, " + std::to_string(kMaxN) + "] (got " +
+                        std::to_string(m) + ")");
+  return m;
+}
+
 RemeshDomain prepare_remesh_domain(const RemeshOptions& options) {
-  if (options.n < 1 || options.n > 4096)
-    throw_invalid_input("remesh: n must be in [1, 4096] (got " + std::to_string(options.n) + ")");
+  const int n = options.resolved_n();
   Stopwatch watch;
   RemeshDomain d{.domain = options.domain,
-                 .n = options.n,
+                 .n = n,
                  .map = DomainMap(options.domain, options.map),
-                 .grid = make_domain_grid(options.domain, options.n)};
+                 .grid = make_domain_grid(options.domain, n)};
   d.sphere_points = grid_sphere_points(d.grid, d.map);
   if (options.split == CellSplit::CenterSample) {
     // One more surface sample per cell inside a domain face: the centre of the cell on the
@@ -51,7 +71,7 @@ RemeshDomain prepare_remesh_domain(const RemeshOptions& options) {
     });
   }
   d.stretch_domain = stretch_domain_points(d.grid);
-  const DomainTessellation tess = tessellate_domain(options.domain, options.n);
+  const DomainTessellation tess = tessellate_domain(options.domain, n);
   d.stretch_efficiency_ds = stretch_efficiency_d2s(tess, map_tessellation(tess, d.map));
   d.seconds = watch.seconds();
   return d;
@@ -92,22 +112,21 @@ CompareResult remesh_accuracy(const AccuracyReference& reference, const RemeshRe
 RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> sphere_points,
                                    const RemeshOptions& options, const Progress& progress,
                                    const RemeshPrepared& prepared) {
-  if (options.n < 1 || options.n > 4096)
-    throw_invalid_input("remesh: n must be in [1, 4096] (got " + std::to_string(options.n) + ")");
+  const int n = options.resolved_n();
   if (sphere_points.size() != mesh.positions.size())
     throw_invalid_input("remesh: the parametrization has " + std::to_string(sphere_points.size()) +
                         " sphere points but '" + mesh.name + "' has " +
                         std::to_string(mesh.n_vertices()) +
                         " vertices; it must be the parametrization of this mesh");
   if (prepared.domain &&
-      (prepared.domain->domain != options.domain || prepared.domain->n != options.n ||
+      (prepared.domain->domain != options.domain || prepared.domain->n != n ||
        prepared.domain->map.kind() != options.map.kind ||
        (options.split == CellSplit::CenterSample && prepared.domain->cells.empty())))
     throw_invalid_input(
         "remesh: the prepared domain is not prepare_remesh_domain of these options (domain " +
         domain_name(prepared.domain->domain) + " n " + std::to_string(prepared.domain->n) +
         " map " + domain_map_kind_name(prepared.domain->map.kind()) + " vs " +
-        domain_name(options.domain) + " n " + std::to_string(options.n) + " map " +
+        domain_name(options.domain) + " n " + std::to_string(n) + " map " +
         domain_map_kind_name(options.map.kind) + ")");
   Stopwatch total, watch;
   RemeshResult r;
@@ -141,9 +160,8 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
   // only valid corners whose hole faces (those with their spherical centroid in it) cover at
   // least one mean cell area gets its corners (and their duplicates) invalidated, so the hole
   // stays open in the remesh. A smaller hole cannot be represented at this resolution anyway, and
-  // opening its cell loses four real samples (measured: club 80.1 -> 82.4 dB, bunny-scan-holes
-  // 79.1 -> 79.3, bench/RESULTS.md, "Meshes with holes, session 3"). Areas are summed in face
-  // order: deterministic.
+  // opening its cell loses four real samples (docs/robustness.md has the with-holes models'
+  // numbers). Areas are summed in face order: deterministic.
   if (options.open_hole_cells && !mesh.hole_faces.empty()) {
     const DomainGrid& g = r.grid;
     const bool wraps = grid_columns_wrap(g);

@@ -4,8 +4,10 @@
 // never thrown.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace globe {
 
@@ -23,6 +25,27 @@ class Error : public std::runtime_error {
  private:
   ErrorKind kind_;
 };
+
+/// Input text as a message may quote it: at most `max_bytes` bytes of `text` (then "..."), with
+/// every byte that is not printable ASCII (below 0x20, 0x7f and above, and the backslash) written
+/// as \xNN, so a corrupt or binary file never sends control bytes to a terminal or a log.
+inline std::string printable_excerpt(std::string_view text, std::size_t max_bytes = 40) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  const std::size_t n = text.size() < max_bytes ? text.size() : max_bytes;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out.push_back(static_cast<char>(c));
+    } else {
+      out += "\\x";
+      out.push_back(kHex[c >> 4]);
+      out.push_back(kHex[c & 15]);
+    }
+  }
+  if (text.size() > max_bytes) out += "...";
+  return out;
+}
 
 [[noreturn]] inline void throw_invalid_input(const std::string& message) {
   throw Error(ErrorKind::InvalidInput, message);

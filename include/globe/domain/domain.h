@@ -16,6 +16,10 @@
 
 namespace globe {
 
+/// The largest domain tessellation n anywhere in globe (grids, tessellations, stored maps,
+/// RemeshOptions::kMaxN): beyond it a cube image exceeds 100M samples.
+inline constexpr int kMaxTessellation = 4096;
+
 enum class DomainType { Tetrahedron, Octahedron, Cube, FlatOctahedron };
 
 /// Parses "tetra", "octa", "cube", "flat-octa" (also "tetrahedron", "octahedron",
@@ -101,7 +105,7 @@ struct DomainTessellation {
   std::vector<Index> grid_to_vertex;        ///< one per grid sample (chart-major, row-major)
   Index n_vertices() const { return static_cast<Index>(points.size()); }
 };
-/// Throws globe::Error(InvalidInput) unless 1 ≤ n ≤ 4096.
+/// Throws globe::Error(InvalidInput) unless 1 ≤ n ≤ kMaxTessellation.
 DomainTessellation tessellate_domain(DomainType type, int n);
 
 }  // namespace globe

@@ -95,9 +95,17 @@ GridRemesh build_remesh(const DomainGrid& grid, const SurfaceSamples& samples,
 /// (i, j, 0) / (2n). (A_D is then the polyhedron's area, or the square's.)
 std::vector<Vec3> stretch_domain_points(const DomainGrid& grid);
 
+/// The paper's Table 3 size for a domain (about 65K unique samples each): tetra 181, octa 128,
+/// cube 104, flat-octa 128.
+int default_n(DomainType domain);
+
 struct RemeshOptions {
+  /// The largest tessellation accepted (the domain stage's limit, domain/domain.h): a cube
+  /// geometry image of n = 4096 already has 6 · 4097² ≈ 100M samples.
+  static constexpr int kMaxN = kMaxTessellation;
   DomainType domain = DomainType::Octahedron;  ///< tetra, octa, cube or flat-octa
-  int n = 128;           ///< tessellation: n + 1 samples per domain edge (1 ≤ n ≤ 4096)
+  /// Tessellation: n + 1 samples per domain edge, 1 ≤ n ≤ kMaxN; 0 = default_n(domain).
+  int n = 0;
   DomainMapOptions map;  ///< D → S map (optimized by default)
   SampleOptions sample;  ///< resampled channels, locator resolution
   bool metrics = true;   ///< compute PSNR / rms / Hausdorff against the input (~0.5 s, bunny)
@@ -126,6 +134,10 @@ struct RemeshOptions {
   /// Down-weighted hole faces shrink on the sphere and can fall between samples; without this the
   /// remesh bridges such holes with long triangles.
   bool open_hole_cells = true;
+
+  /// n, or default_n(domain) when n is 0. Throws globe::Error(InvalidInput) unless the result is
+  /// in [1, kMaxN] — the one place the remesh checks its n.
+  int resolved_n() const;
 };
 
 /// Parametrization options for remeshing over options.domain: `base`, plus, when

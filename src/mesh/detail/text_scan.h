@@ -88,7 +88,7 @@ class TextCursor {
     if (b < end_ && *b == '+') ++b;
     auto [ptr, ec] = std::from_chars(b, end_, out, std::chars_format::general);
     if (ec == std::errc::result_out_of_range) {
-      fail_at(name_, line_, "number out of range '" + std::string(token_at(b)) + "'");
+      fail_at(name_, line_, "number out of range '" + printable_excerpt(token_at(b)) + "'");
     }
     if (ec != std::errc() || (ptr < end_ && !is_space(*ptr) && *ptr != '/')) return false;
     if (!std::isfinite(out)) fail_at(name_, line_, "NaN or infinite coordinate");
@@ -102,7 +102,7 @@ class TextCursor {
     if (b < end_ && *b == '+') ++b;
     auto [ptr, ec] = std::from_chars(b, end_, out);
     if (ec == std::errc::result_out_of_range) {
-      fail_at(name_, line_, "integer out of range '" + std::string(token_at(b)) + "'");
+      fail_at(name_, line_, "integer out of range '" + printable_excerpt(token_at(b)) + "'");
     }
     if (ec != std::errc() || (ptr < end_ && !is_space(*ptr) && *ptr != '/')) return false;
     p_ = ptr;
@@ -114,7 +114,7 @@ class TextCursor {
     if (b < end_ && *b == '+') ++b;
     auto [ptr, ec] = std::from_chars(b, end_, out);
     if (ec == std::errc::result_out_of_range) {
-      fail_at(name_, line_, "index out of range '" + std::string(token_at(b)) + "'");
+      fail_at(name_, line_, "index out of range '" + printable_excerpt(token_at(b)) + "'");
     }
     if (ec != std::errc()) return false;
     p_ = ptr;
