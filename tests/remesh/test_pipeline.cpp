@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "globe/core/error.h"
-#include "globe/mesh/shapes.h"
 #include "globe/gim/image_io.h"
+#include "globe/mesh/shapes.h"
 #include "globe/remesh/lod.h"
 #include "globe/remesh/remesh.h"
 #include "remesh_test_util.h"
@@ -102,7 +102,8 @@ TEST(Remesh, CubeQuadsAreSplitAlongTheShorterDiagonal) {
 
 TEST(Remesh, RejectsBadInput) {
   const Radial c = ellipsoid();
-  EXPECT_THROW(remesh_geometry_image(c.mesh, c.sphere, options(DomainType::Octahedron, 0)), Error);
+  EXPECT_THROW(remesh_geometry_image(c.mesh, c.sphere, options(DomainType::Octahedron, -1)),
+               Error);  // (0 = default_n)
   std::vector<Vec3> wrong(c.sphere.begin(), c.sphere.end() - 2);
   EXPECT_THROW(remesh_geometry_image(c.mesh, wrong, options(DomainType::Octahedron, 4)), Error);
 }
