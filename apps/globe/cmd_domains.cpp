@@ -1,18 +1,11 @@
-// `globe domains`: the remeshing domains of §4 — Table 2 (D → S stretch efficiencies of the
-// procedural and optimized maps), writing a tessellated domain mapped onto the sphere, and
-// regenerating the stored optimized maps (scripts/make-domain-maps).
-#include <algorithm>
-#include <cmath>
+// `globe domains`: the remeshing domains of §4 (gim/domain_jobs.h) — Table 2 (D → S stretch
+// efficiencies of the procedural and optimized maps), writing a tessellated domain mapped onto
+// the sphere, regenerating the stored optimized maps (scripts/make-domain-maps), pictures.
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include "cli_common.h"
-#include "globe/core/atomic_file.h"
 #include "globe/core/error.h"
-#include "globe/core/timer.h"
-#include "globe/domain/domain_map.h"
-#include "globe/gim/domain_grid.h"
+#include "globe/gim/domain_jobs.h"
 #include "globe/render/figures.h"
 
 namespace globe::cli {
@@ -33,50 +26,6 @@ struct DomainsFlags {
   double tolerance = 1e-9;
 };
 
-nlohmann::json table2(const DomainsFlags& f, const Progress& progress) {
-  struct Row {
-    std::string name;
-    DomainType type;
-    int split;
-    bool procedural, optimized;
-  };
-  const Row rows[] = {{"tetra", DomainType::Tetrahedron, 4, true, true},
-                      {"octa", DomainType::Octahedron, 4, true, true},
-                      {"cube2", DomainType::Cube, 2, true, false},
-                      {"cube4", DomainType::Cube, 4, true, true},
-                      {"cube8", DomainType::Cube, 8, true, false},
-                      {"flat-octa", DomainType::FlatOctahedron, 4, false, true}};
-  nlohmann::json table = nlohmann::json::object(), timings = nlohmann::json::object();
-  const int total = 5 * 6 + 4;
-  int done = 0;
-  for (const Row& r : rows) {
-    for (int k = 0; k <= 6; ++k) {
-      if (k == 0 && !r.optimized) continue;
-      if (k > 0 && !r.procedural) continue;
-      Stopwatch w;
-      DomainMap map(r.type, {.kind = static_cast<DomainMapKind>(k), .cube_split = r.split});
-      double e = domain_map_efficiency(map, f.m);
-      std::string key = domain_map_kind_name(map.kind());
-      table[r.name][key] = std::round(e * 1e4) / 1e4;
-      timings[r.name][key] = std::round(w.seconds() * 1e3) / 1e3;
-      report_progress(progress, "table 2", double(++done) / total);
-    }
-  }
-  return {{"table2", table}, {"seconds", timings}, {"integration_n", f.m}};
-}
-
-void write_obj(const std::string& path, const DomainTessellation& tess,
-               const std::vector<Vec3>& sphere) {
-  std::ostringstream out;
-  out.precision(12);
-  out << "# globe domains: " << domain_name(tess.type) << " n=" << tess.n
-      << " mapped to the sphere\n";
-  for (const Vec3& p : sphere) out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  for (const Face& t : tess.triangles)
-    out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
-  write_string_atomically(path, out.str());
-}
-
 void run(const DomainsFlags& f) {
   if (!f.pictures.empty()) {
     for (DomainType t : {DomainType::Tetrahedron, DomainType::Octahedron, DomainType::Cube,
@@ -96,50 +45,36 @@ void run(const DomainsFlags& f) {
                DomainType::FlatOctahedron};
     else
       types = {parse_domain_type(f.domain)};
-    nlohmann::json report = nlohmann::json::object();
-    for (DomainType t : types) {
-      auto r = optimize_domain_map(t, {.n = f.n, .sweeps = f.sweeps, .tolerance = f.tolerance},
-                                   progress);
-      std::filesystem::path file = std::filesystem::path(f.make_maps) / (domain_name(t) + ".gdm");
-      write_domain_map_file(file, t, f.n, r.sphere_points);
-      report[domain_name(t)] = {
-          {"file", file.string()},      {"n", f.n},
-          {"efficiency", r.efficiency}, {"gnomonic_efficiency", r.start_efficiency},
-          {"sweeps", r.total_sweeps},   {"seconds", r.seconds}};
-      if (!f.common.json && !f.common.quiet)
+    const nlohmann::json report = make_domain_maps(
+        f.make_maps, types, {.n = f.n, .sweeps = f.sweeps, .tolerance = f.tolerance}, progress);
+    if (!f.common.json && !f.common.quiet)
+      for (DomainType t : types) {
+        const nlohmann::json& r = report[domain_name(t)];
         std::fprintf(stderr,
                      "\n%s: n=%d efficiency %.4f (gnomonic %.4f), %d sweeps, %.1f s -> %s\n",
-                     domain_name(t).c_str(), f.n, r.efficiency, r.start_efficiency, r.total_sweeps,
-                     r.seconds, file.string().c_str());
-    }
+                     domain_name(t).c_str(), f.n, r["efficiency"].get<double>(),
+                     r["gnomonic_efficiency"].get<double>(), r["sweeps"].get<int>(),
+                     r["seconds"].get<double>(), r["file"].get<std::string>().c_str());
+      }
     if (f.common.json) print_json(report);
     return;
   }
   if (!f.output.empty()) {
     if (f.domain.empty()) throw_invalid_input("-o needs --domain (tetra, octa, cube, flat-octa)");
-    DomainType t = parse_domain_type(f.domain);
-    DomainMap map(t, {.kind = parse_domain_map_kind(f.map), .cube_split = f.cube_split});
-    DomainTessellation tess = tessellate_domain(t, f.n);
-    std::vector<Vec3> sphere = map_tessellation(tess, map);
-    write_obj(f.output, tess, sphere);
-    double e = stretch_efficiency_d2s(tess, sphere);
+    const MappedDomainResult r =
+        write_mapped_domain(f.output, parse_domain_type(f.domain), f.n,
+                            {.kind = parse_domain_map_kind(f.map), .cube_split = f.cube_split});
     if (f.common.json) {
-      print_json({{"domain", domain_name(t)},
-                  {"map", f.map},
-                  {"n", f.n},
-                  {"vertices", tess.n_vertices()},
-                  {"triangles", tess.triangles.size()},
-                  {"efficiency", e},
-                  {"output", f.output}});
+      print_json(r.report());
     } else if (!f.common.quiet) {
       std::printf(
           "%s n=%d, %s map: %d vertices, %zu triangles, D->S stretch efficiency %.4f -> %s\n",
-          domain_name(t).c_str(), f.n, f.map.c_str(), tess.n_vertices(), tess.triangles.size(), e,
+          domain_name(r.domain).c_str(), f.n, f.map.c_str(), r.vertices, r.triangles, r.efficiency,
           f.output.c_str());
     }
     return;
   }
-  nlohmann::json report = table2(f, progress);
+  const nlohmann::json report = domain_table2(f.m, progress);
   if (f.common.json) {
     print_json(report);
     return;

@@ -81,7 +81,7 @@ std::vector<Vec3> parse_domain_map(std::string_view bytes, DomainType type,
   std::int32_t t = -1, nn = 0, nv = 0;
   if (bytes.size() >= header) t = get32(4), nn = get32(8), nv = get32(12);
   if (bytes.size() < header || std::memcmp(bytes.data(), kMagic.data(), 4) != 0 ||
-      t != static_cast<int>(type) || nn < 1 || nn > 4096 || nv < 0)
+      t != static_cast<int>(type) || nn < 1 || nn > kMaxTessellation || nv < 0)
     throw_io_error(where + ": not a stored " + domain_name(type) + " domain map (bad header); " +
                    fix);
   if (bytes.size() != header + 24 * static_cast<size_t>(nv))
