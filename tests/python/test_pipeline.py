@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import globe
-from conftest import icosphere, run_cli, spherical_area, torus
+from conftest import icosphere, run_cli, spherical_area, torus, write_obj
 
 N = 32  # small images keep the suite fast; the equalities do not depend on n
 SAMPLES = 20000
@@ -226,3 +226,14 @@ def test_domain_tessellation_and_efficiency(tmp_path):
     cli = json.loads(run_cli("domains", "--domain", "octa", "-n", 8, "-o", tmp_path / "d.obj",
                              "--json").stdout)
     assert cli["efficiency"] == d.efficiency
+
+
+def test_open_input_is_closed_like_the_cli(tmp_path):
+    V, F = icosphere(2)
+    path = str(write_obj(tmp_path / "open.obj", V, F[1:]))  # one face removed: a 3-edge hole
+    p = globe.parametrize(path, effort=0)
+    assert p.mesh.n_faces > len(F) - 1 and p.mesh.hole_faces.sum() == p.mesh.n_faces - (len(F) - 1)
+    assert globe.info(p.mesh).closed_genus0
+    run_cli("remesh", path, "-n", 8, "-o", tmp_path / "cli", "--no-metrics", "-q")
+    img = globe.remesh(path, n=8, metrics=False)
+    assert img.positions.tobytes() == np.load(tmp_path / "cli" / "geometry.npy").tobytes()

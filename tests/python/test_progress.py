@@ -74,9 +74,10 @@ def test_the_gil_is_released_during_work(sphere):
         done.set()
         t.join()
     elapsed = time.perf_counter() - start
-    # A held GIL would leave the ticker at a handful of ticks (the interpreter's switch interval
-    # is 5 ms only between bytecodes); released, it ticks about once per millisecond.
-    assert ticks > 0.2 * elapsed / 0.001
+    # A held GIL would leave the ticker at the few ticks of the call's Python parts (it cannot
+    # run while C++ holds the GIL); released, it ticks about once per millisecond (a loaded
+    # machine stretches its sleeps: 226 ticks in 1.27 s were measured at load 20).
+    assert ticks > max(20, 0.02 * elapsed / 0.001)
 
 
 def test_concurrent_jobs_in_threads_give_identical_results(sphere):
