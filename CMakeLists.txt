@@ -17,8 +17,6 @@ option(GLOBE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GLOBE_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(GLOBE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GLOBE_BUILD_PYTHON "Build the Python module (pybind11-dev, python3-dev, python3-numpy)" ON)
-# The stage libraries are linked into the Python extension (a shared object) as well.
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GlobeDependencies)
