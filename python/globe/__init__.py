@@ -5,7 +5,7 @@
     image = globe.remesh(mesh, domain="octa", n=64)  # parametrize, then sample the sphere
     image.positions                                  # (65, 65, 3) float32 geometry image
     V, F = image.mesh()                              # the watertight remesh
-    image.report["stretch_efficiency_dm"]            # the CLI's --json report, as a dict
+    image.stretch_efficiency_dm, image.psnr_db        # Table 3's numbers
 
 Every function takes its options as keyword arguments with the library's names and defaults,
 releases the GIL while it works, accepts ``progress(stage, fraction)`` (return False to cancel:
