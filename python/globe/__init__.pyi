@@ -85,7 +85,7 @@ class Parametrization:
     converged: bool
     threads: int
     seconds: float
-    report: dict
+    report: Optional[dict]
 
 class GeometryImage:
     domain: str
@@ -104,7 +104,7 @@ class GeometryImage:
     hausdorff: Optional[float]
     invalid_samples: int
     seconds: float
-    report: dict
+    report: Optional[dict]
     def mesh(self) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int32]]: ...
     def save(self, dir: PathLike) -> None: ...
 
