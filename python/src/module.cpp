@@ -23,7 +23,8 @@
 #include "globe/metrics/compare.h"
 #include "globe/remesh/lod.h"
 #include "globe/remesh/remesh.h"
-#include "pipeline.h"
+#include "globe/remesh/remesh_job.h"
+#include "globe/sphere/param_job.h"
 
 namespace globe::python {
 
@@ -89,16 +90,44 @@ ImagePtr image_from_level(LodLevel&& level, DomainType domain, CellSplit split) 
 
 // ---------------------------------------------------------------- option parsing
 
-DomainType domain_arg(const std::string& s) {
-  return parse_domain_type(s);
-}
-
 std::shared_ptr<PyMesh> make_mesh(py::handle V, py::handle F, py::handle normals, py::handle colors,
                                   py::handle texcoords, const std::string& name) {
   auto m = std::make_shared<PyMesh>();
   m->mesh = mesh_from_arrays(V, F, normals, colors, texcoords);
   m->mesh.name = name;
   return m;
+}
+
+// The name the library's messages and reports use: the path as given, the mesh's own name, or
+// the library's default for unnamed meshes.
+std::string input_name(const PyMesh& m) {
+  if (!m.path.empty()) return m.path;
+  return m.mesh.name.empty() ? std::string("mesh") : m.mesh.name;
+}
+
+// remesh with a given parametrization: the closed genus-0 mesh it belongs to is remeshed as is;
+// the report is the remesh job's, with no holes closed and no parametrization made here.
+RemeshJobResult remesh_given(const Mesh& mesh, const std::string& name, const RemeshJobOptions& jo,
+                             const std::vector<Vec3>& sphere, const Progress& progress) {
+  Stopwatch total;
+  if (!analyze_mesh(mesh).is_closed_genus0())
+    throw_invalid_input(name +
+                        ": sphere_points need the closed genus-0 mesh they parametrize (the "
+                        "`mesh` of globe.parametrize's result)");
+  RemeshJobResult out;
+  out.input = name;
+  out.options = jo.remesh;
+  out.options.n = jo.remesh.resolved_n();
+  if (out.options.modulate_metric) {
+    out.notes.push_back(
+        "modulate_metric has no effect with sphere_points (the parametrization is given)");
+    out.options.modulate_metric = false;
+  }
+  out.mesh = mesh;
+  out.holes = PreparedInput{}.hole_report();
+  out.result = remesh_geometry_image(mesh, sphere, out.options, progress);
+  out.seconds_total = total.seconds();
+  return out;
 }
 
 std::vector<Vec3> sphere_points_arg(py::handle obj, Index n_vertices) {
@@ -359,17 +388,22 @@ void bind_all(py::module_& m) {
                                 "'");
         if (effort < 0 || effort > 5) throw py::value_error("effort: must be in 0..5");
         if (threads < 0) throw py::value_error("threads: must be >= 0 (0 = all cores)");
+        ParamJobOptions jo;
+        jo.prepare.largest_component = largest_component;
+        jo.prepare.repair_degenerate = repair_degenerate;
         o.stretch.hole_face_weight = hole_weight;
-        const PrepareInputOptions prep{.largest_component = largest_component,
-                                       .repair_degenerate = repair_degenerate};
+        jo.param = o;
         auto out = std::make_shared<PyParam>();
         out->mesh = std::make_shared<PyMesh>();
-        out->result = run_released(progress, [&](const Progress& pr) {
-          PreparedInput in = prepare_input(p->mesh, prep);
-          SphereParamResult r = parametrize_sphere(in.mesh, o, pr);
+        const std::string name = input_name(*p);
+        ParamJobResult job = run_released(progress, [&](const Progress& pr) {
+          PreparedInput in = prepare_input(p->mesh, jo.prepare);
+          ParamJobResult r = param_job(p->mesh, in, name, jo, pr);
           out->mesh->mesh = std::move(in.mesh);
           return r;
         });
+        out->report = job.report();
+        out->result = std::move(job.result);
         return out;
       },
       doc::parametrize, "mesh"_a, "F"_a = py::none(), py::kw_only(),
@@ -492,13 +526,12 @@ void bind_all(py::module_& m) {
          int effort, bool reproducible, int threads, bool largest_component, bool repair_degenerate,
          double hole_weight, py::object progress) {
         const std::shared_ptr<PyMesh> p = to_mesh(mesh, F);
-        RemeshOptions o;
-        o.domain = domain_arg(domain);
-        if (n == 0) {  // the paper's Table 3 sizes (about 65K unique samples each)
-          n = o.domain == DomainType::Tetrahedron ? 181 : o.domain == DomainType::Cube ? 104 : 128;
-        }
-        if (n < 1 || n > 4096)
-          throw py::value_error("n: must be in 1..4096 (0 = the domain's default)");
+        RemeshJobOptions jo;
+        RemeshOptions& o = jo.remesh;
+        o.domain = parse_domain_type(domain);
+        if (n < 0 || n > kMaxTessellation)
+          throw py::value_error("n: must be in 1.." + std::to_string(kMaxTessellation) +
+                                " (0 = the domain's default)");
         o.n = n;
         o.map.kind = parse_domain_map_kind(map);
         o.split = parse_cell_split(split);
@@ -511,27 +544,30 @@ void bind_all(py::module_& m) {
         o.orient.starts = orient_starts;
         o.modulate_metric = modulate_metric;
         if (effort < 0 || effort > 5) throw py::value_error("effort: must be in 0..5");
-        SphereParamOptions po;
-        po.effort = effort;
-        po.reproducible = reproducible;
-        po.seed = seed;
-        po.threads = threads;
-        po.stretch.hole_face_weight = hole_weight;
-        const PrepareInputOptions prep{.largest_component = largest_component,
-                                       .repair_degenerate = repair_degenerate};
+        if (threads < 0) throw py::value_error("threads: must be >= 0 (0 = all cores)");
+        jo.param.effort = effort;
+        jo.param.reproducible = reproducible;
+        jo.param.seed = seed;
+        jo.param.threads = threads;
+        jo.param.stretch.hole_face_weight = hole_weight;
+        jo.prepare.largest_component = largest_component;
+        jo.prepare.repair_degenerate = repair_degenerate;
         std::optional<std::vector<Vec3>> given;
         if (!sphere_points.is_none())
           given = sphere_points_arg(sphere_points, p->mesh.n_vertices());
+        const std::string name = input_name(*p);
         double seconds = 0.0;
-        RemeshJob job = run_released(progress, [&](const Progress& pr) {
+        RemeshJobResult job = run_released(progress, [&](const Progress& pr) {
           Stopwatch w;
-          RemeshJob j = remesh_job(p->mesh, prep, po, o, given ? &*given : nullptr, pr);
+          RemeshJobResult r = given ? remesh_given(p->mesh, name, jo, *given, pr)
+                                    : remesh_job(p->mesh, name, jo, pr);
           seconds = w.seconds();
-          return j;
+          return r;
         });
         auto img = std::make_shared<PyImage>();
-        img->domain = o.domain;
-        img->n = o.n;
+        img->report = job.report();
+        img->domain = job.options.domain;
+        img->n = job.options.n;
         img->split = job.result.split;
         img->grid = std::move(job.result.grid);
         img->samples = std::move(job.result.samples);
@@ -543,7 +579,7 @@ void bind_all(py::module_& m) {
         return img;
       },
       doc::remesh, "mesh"_a, "F"_a = py::none(), py::kw_only(), "sphere_points"_a = py::none(),
-      "domain"_a = domain_name(remesh_defaults.domain), "n"_a = 0,
+      "domain"_a = domain_name(remesh_defaults.domain), "n"_a = remesh_defaults.n,
       "map"_a = domain_map_kind_name(remesh_defaults.map.kind),
       "split"_a = cell_split_name(remesh_defaults.split), "metrics"_a = remesh_defaults.metrics,
       "samples"_a = remesh_defaults.compare.samples, "seed"_a = param_defaults.seed,
@@ -707,14 +743,12 @@ void bind_all(py::module_& m) {
       [](py::object mesh, const std::string& domain, int n, bool metrics) {
         const std::shared_ptr<PyMesh> p = to_mesh(mesh);
         py::gil_scoped_release release;
-        RemeshOptions o;
-        o.domain = parse_domain_type(domain);
-        o.n = n;
-        o.metrics = metrics;
-        SphereParamOptions po;
-        po.stretch.hole_face_weight = kDefaultHoleWeight;
+        RemeshJobOptions jo;
+        jo.remesh.domain = parse_domain_type(domain);
+        jo.remesh.n = n;
+        jo.remesh.metrics = metrics;
         Stopwatch w;
-        const RemeshJob job = remesh_job(p->mesh, {}, po, o, nullptr, {});
+        const RemeshJobResult job = remesh_job(p->mesh, input_name(*p), jo, {});
         return w.seconds();
       },
       "mesh"_a, "domain"_a, "n"_a, "metrics"_a);

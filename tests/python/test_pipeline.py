@@ -237,3 +237,22 @@ def test_open_input_is_closed_like_the_cli(tmp_path):
     run_cli("remesh", path, "-n", 8, "-o", tmp_path / "cli", "--no-metrics", "-q")
     img = globe.remesh(path, n=8, metrics=False)
     assert img.positions.tobytes() == np.load(tmp_path / "cli" / "geometry.npy").tobytes()
+
+
+def without_timings(report):
+    return {k: v for k, v in report.items() if k not in ("seconds", "outputs", "input")}
+
+
+def test_remesh_report_is_the_cli_report(spot_octa, cli_octa):
+    cli = json.loads((cli_octa / "report.json").read_text())
+    assert spot_octa.report.keys() == cli.keys()
+    assert without_timings(spot_octa.report) == without_timings(cli)
+    assert spot_octa.report["seconds"].keys() == cli["seconds"].keys()
+
+
+def test_parametrize_report_is_the_cli_report(spot_param, spot_path, tmp_path):
+    cli = json.loads(run_cli("param", spot_path, "-o", tmp_path / "p", "--json", "-q").stdout)
+    mine = spot_param.report
+    assert mine.keys() == cli.keys()
+    for key in ("stretch_efficiency", "vertices", "faces", "flipped_triangles", "effort"):
+        assert mine[key] == cli[key], key
