@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import globe
-from conftest import icosphere, run_cli, spherical_area, torus
+from conftest import icosphere, run_cli, spherical_area, torus, write_obj
 
 N = 32  # small images keep the suite fast; the equalities do not depend on n
 SAMPLES = 20000
@@ -226,3 +226,33 @@ def test_domain_tessellation_and_efficiency(tmp_path):
     cli = json.loads(run_cli("domains", "--domain", "octa", "-n", 8, "-o", tmp_path / "d.obj",
                              "--json").stdout)
     assert cli["efficiency"] == d.efficiency
+
+
+def test_open_input_is_closed_like_the_cli(tmp_path):
+    V, F = icosphere(2)
+    path = str(write_obj(tmp_path / "open.obj", V, F[1:]))  # one face removed: a 3-edge hole
+    p = globe.parametrize(path, effort=0)
+    assert p.mesh.n_faces > len(F) - 1 and p.mesh.hole_faces.sum() == p.mesh.n_faces - (len(F) - 1)
+    assert globe.info(p.mesh).closed_genus0
+    run_cli("remesh", path, "-n", 8, "-o", tmp_path / "cli", "--no-metrics", "-q")
+    img = globe.remesh(path, n=8, metrics=False)
+    assert img.positions.tobytes() == np.load(tmp_path / "cli" / "geometry.npy").tobytes()
+
+
+def without_timings(report):
+    return {k: v for k, v in report.items() if k not in ("seconds", "outputs", "input")}
+
+
+def test_remesh_report_is_the_cli_report(spot_octa, cli_octa):
+    cli = json.loads((cli_octa / "report.json").read_text())
+    assert spot_octa.report.keys() == cli.keys()
+    assert without_timings(spot_octa.report) == without_timings(cli)
+    assert spot_octa.report["seconds"].keys() == cli["seconds"].keys()
+
+
+def test_parametrize_report_is_the_cli_report(spot_param, spot_path, tmp_path):
+    cli = json.loads(run_cli("param", spot_path, "-o", tmp_path / "p", "--json", "-q").stdout)
+    mine = spot_param.report
+    assert mine.keys() == cli.keys()
+    for key in ("stretch_efficiency", "vertices", "faces", "flipped_triangles", "effort"):
+        assert mine[key] == cli[key], key
