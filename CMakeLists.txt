@@ -30,7 +30,7 @@ target_compile_options(globe_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
 
 # ---- the library: one static library per pipeline stage (src/<stage>/*.cpp, globbed so a stage
 # can grow without touching this file), linked in dependency order; globe::globe is all of them.
-set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh)
+set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh compress)
 set(GLOBE_DEPS_core)
 set(GLOBE_DEPS_mesh core)
 set(GLOBE_DEPS_pm mesh)
@@ -39,6 +39,7 @@ set(GLOBE_DEPS_domain sphere)
 set(GLOBE_DEPS_gim domain)
 set(GLOBE_DEPS_metrics mesh)
 set(GLOBE_DEPS_remesh gim metrics)
+set(GLOBE_DEPS_compress remesh)
 add_library(globe INTERFACE)
 add_library(globe::globe ALIAS globe)
 foreach(stage ${GLOBE_STAGES})
@@ -54,6 +55,10 @@ foreach(stage ${GLOBE_STAGES})
   target_compile_definitions(globe_${stage} PUBLIC GLOBE_VERSION="${PROJECT_VERSION}")
   target_link_libraries(globe INTERFACE globe_${stage})
 endforeach()
+
+# The .gimz header checksum is zlib's CRC-32.
+find_package(ZLIB REQUIRED)
+target_link_libraries(globe_compress PRIVATE ZLIB::ZLIB)
 
 # The optimized domain maps are read from the source tree (the one file that needs its path, so
 # that every other translation unit compiles to the same command line in any checkout).
