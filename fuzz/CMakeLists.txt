@@ -12,7 +12,14 @@ foreach(fmt obj off ply stl)
   set_target_properties(fuzz_read_${fmt} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 endforeach()
 
+# The .gimz decoder (compress stage).
+add_executable(fuzz_gimz ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_gimz.cpp)
+target_compile_options(fuzz_gimz PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_gimz PRIVATE -fsanitize=fuzzer)
+target_link_libraries(fuzz_gimz PRIVATE globe_compress globe_warnings)
+set_target_properties(fuzz_gimz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+
 # Coverage feedback needs the code under test instrumented too (not only the entry point).
-foreach(lib globe_core globe_mesh)
+foreach(lib globe_core globe_mesh globe_compress)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()

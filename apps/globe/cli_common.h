@@ -37,4 +37,6 @@ void register_domains_command(CLI::App& app);
 void register_remesh_command(CLI::App& app);
 void register_compare_command(CLI::App& app);
 void register_lod_command(CLI::App& app);
+void register_compress_command(CLI::App& app);
+void register_decompress_command(CLI::App& app);
 }  // namespace globe::cli

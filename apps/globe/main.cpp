@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   globe::cli::register_remesh_command(app);
   globe::cli::register_compare_command(app);
   globe::cli::register_lod_command(app);
+  globe::cli::register_compress_command(app);
+  globe::cli::register_decompress_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

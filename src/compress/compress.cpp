@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <tuple>
 
 #include "compress/detail/range_coder.h"
@@ -96,19 +97,31 @@ std::shared_ptr<const Scan> scan_for(WaveletKind kind, DomainType domain, int n,
 
 // ---- bit-plane coding of integer magnitudes (3 per representative)
 
+constexpr Index kGroup = 8;   // representatives per group flag
+constexpr Index kBlock = 64;  // representatives per block flag
+
 struct PlaneState {
   std::vector<std::uint64_t> mag;  // encoder: the magnitudes; decoder: the bits decoded so far
   std::vector<std::uint8_t> sig;   // significant yet
   std::vector<std::uint8_t> neg;   // sign
+  std::vector<Index> group_sig, block_sig;  // significant components per group / block
   std::array<std::uint16_t, kSigContexts> sig_ctx;
   std::array<std::uint16_t, 6> ref_ctx;
+  std::array<std::uint16_t, 2 * kClasses> group_ctx, block_ctx;
   int cut_plane = 0;  // decoding stopped at this plane…
   Index cut_rep = 0;  // …before this representative (n_reps if the plane was completed)
   bool complete = true;
 
-  explicit PlaneState(size_t reps) : mag(3 * reps, 0), sig(3 * reps, 0), neg(3 * reps, 0) {
+  explicit PlaneState(size_t reps)
+      : mag(3 * reps, 0),
+        sig(3 * reps, 0),
+        neg(3 * reps, 0),
+        group_sig(reps / kGroup + 1, 0),
+        block_sig(reps / kBlock + 1, 0) {
     sig_ctx.fill(detail::kProbHalf);
     ref_ctx.fill(detail::kProbHalf);
+    group_ctx.fill(detail::kProbHalf);
+    block_ctx.fill(detail::kProbHalf);
   }
   // Lowest plane known for representative r.
   int known_plane(Index r) const {
@@ -124,49 +137,92 @@ inline int sig_context(const Scan& scan, const PlaneState& st, Index r, int c) {
   return (((scan.rep_class[r] * 3 + c) * 2 + psig) * 2 + left) * 2 + prev;
 }
 
-// Codes planes top..bottom. Encoder: stops before a representative once the flushed stream would
-// exceed `budget` bytes; returns false then. Decoder: stops at the first overrun.
+// Whether any of representatives [begin, end) has bit p set in a component (encoder side).
+inline int any_bit(const PlaneState& st, Index begin, Index end, int p) {
+  for (size_t q = 3 * static_cast<size_t>(begin); q < 3 * static_cast<size_t>(end); ++q)
+    if ((st.mag[q] >> p) & 1) return 1;
+  return 0;
+}
+
+// Parent significance of a run: whether the parent of its first representative has a
+// significant component (zerotree-like: a quiet parent predicts quiet children).
+inline int parent_active(const Scan& scan, const PlaneState& st, Index r) {
+  const Index parent = scan.rep_parent[r];
+  if (parent < 0) return 0;
+  return st.sig[3 * parent] | st.sig[3 * parent + 1] | st.sig[3 * parent + 2];
+}
+
+// Codes planes top..bottom. Within a plane, a block (64 representatives) or group (8) with no
+// significant component yet first codes one flag "something becomes significant here", so the
+// many quiet fine-level coefficients of the high planes cost almost nothing. Encoder: stops
+// before a representative once the flushed stream would exceed `budget` bytes; returns false
+// then. Decoder: stops at the first overrun.
 template <class Coder, bool kEncode>
 bool code_planes(const Scan& scan, PlaneState& st, Coder& coder, int top, int bottom,
                  std::size_t budget) {
   const Index R = scan.n_reps();
+  auto stop = [&](int p, Index r) {
+    bool out;
+    if constexpr (kEncode)
+      out = coder.size_if_flushed() + 6 > budget;
+    else
+      out = coder.overrun();
+    if (out) st.cut_plane = p, st.cut_rep = r, st.complete = false;
+    return out;
+  };
+  auto flag = [&](std::uint16_t& prob, Index begin, Index end, int p) {
+    if constexpr (kEncode) {
+      const int bit = any_bit(st, begin, end, p);
+      coder.encode(prob, bit);
+      return bit;
+    } else {
+      return coder.decode(prob);
+    }
+  };
   for (int p = top; p >= bottom; --p) {
-    for (Index r = 0; r < R; ++r) {
-      if constexpr (kEncode) {
-        if (coder.size_if_flushed() + 6 > budget) {
-          st.cut_plane = p, st.cut_rep = r, st.complete = false;
-          return false;
-        }
-      } else {
-        if (coder.overrun()) {
-          st.cut_plane = p, st.cut_rep = r, st.complete = false;
-          return false;
-        }
-      }
-      for (int c = 0; c < 3; ++c) {
-        const size_t q = 3 * static_cast<size_t>(r) + c;
-        if (!st.sig[q]) {
-          std::uint16_t& prob = st.sig_ctx[sig_context(scan, st, r, c)];
-          int bit;
-          if constexpr (kEncode) {
-            bit = static_cast<int>((st.mag[q] >> p) & 1);
-            coder.encode(prob, bit);
-            if (bit) coder.encode_direct(st.neg[q]);
-          } else {
-            bit = coder.decode(prob);
-            if (bit) {
-              st.neg[q] = static_cast<std::uint8_t>(coder.decode_direct());
-              st.mag[q] |= std::uint64_t{1} << p;
+    for (Index B = 0; B < R; B += kBlock) {
+      const Index B1 = std::min(R, B + kBlock);
+      if (stop(p, B)) return false;
+      if (st.block_sig[B / kBlock] == 0 &&
+          !flag(st.block_ctx[scan.rep_class[B] * 2 + parent_active(scan, st, B)], B, B1, p))
+        continue;
+      for (Index G = B; G < B1; G += kGroup) {
+        const Index G1 = std::min(R, G + kGroup);
+        if (st.group_sig[G / kGroup] == 0 &&
+            !flag(st.group_ctx[scan.rep_class[G] * 2 + parent_active(scan, st, G)], G, G1, p))
+          continue;
+        for (Index r = G; r < G1; ++r) {
+          if (stop(p, r)) return false;
+          for (int c = 0; c < 3; ++c) {
+            const size_t q = 3 * static_cast<size_t>(r) + c;
+            if (!st.sig[q]) {
+              std::uint16_t& prob = st.sig_ctx[sig_context(scan, st, r, c)];
+              int bit;
+              if constexpr (kEncode) {
+                bit = static_cast<int>((st.mag[q] >> p) & 1);
+                coder.encode(prob, bit);
+                if (bit) coder.encode_direct(st.neg[q]);
+              } else {
+                bit = coder.decode(prob);
+                if (bit) {
+                  st.neg[q] = static_cast<std::uint8_t>(coder.decode_direct());
+                  st.mag[q] |= std::uint64_t{1} << p;
+                }
+              }
+              if (bit) {
+                st.sig[q] = 1;
+                ++st.group_sig[r / kGroup];
+                ++st.block_sig[r / kBlock];
+              }
+            } else {
+              const int first = (st.mag[q] >> (p + 1)) == 1;
+              std::uint16_t& prob = st.ref_ctx[c * 2 + first];
+              if constexpr (kEncode) {
+                coder.encode(prob, static_cast<int>((st.mag[q] >> p) & 1));
+              } else {
+                if (coder.decode(prob)) st.mag[q] |= std::uint64_t{1} << p;
+              }
             }
-          }
-          st.sig[q] = static_cast<std::uint8_t>(bit);
-        } else {
-          const int first = (st.mag[q] >> (p + 1)) == 1;
-          std::uint16_t& prob = st.ref_ctx[c * 2 + first];
-          if constexpr (kEncode) {
-            coder.encode(prob, static_cast<int>((st.mag[q] >> p) & 1));
-          } else {
-            if (coder.decode(prob)) st.mag[q] |= std::uint64_t{1} << p;
           }
         }
       }
@@ -694,6 +750,77 @@ Mesh gimz_remesh(const DomainGrid& grid, std::span<const Vec3> positions,
     diag[k] = d02;
   }
   return build_remesh(grid, s, {.cell_diagonal_02 = diag}).mesh;
+}
+
+CompressJobResult compress_job(const GeometryImageView& image, const CompressJobOptions& options,
+                               const Mesh* reference, const Progress& progress) {
+  Stopwatch total;
+  CompressJobResult job;
+  if (options.target_psnr_db > 0 && reference == nullptr)
+    throw_invalid_input(
+        "compress: a PSNR target needs the original mesh to measure against "
+        "(compress the mesh itself, or pass --reference MESH)");
+  std::optional<TriangleBvh> tree;
+  if (reference) tree.emplace(compare_tree(*reference));
+  if (options.target_psnr_db > 0) {
+    // Bisect the prefix length of the whole stream on a log scale, then encode for that budget.
+    report_progress(progress, "compress: rate search", 0.0);
+    CompressOptions full = options.compress;
+    full.max_bytes = 0;
+    const CompressResult whole = compress_geometry_image(image, full);
+    const CompareOptions probe{.samples = std::max<std::int64_t>(1, options.compare.samples / 5),
+                               .seed = options.compare.seed};
+    auto psnr_at = [&](std::int64_t bytes) {
+      ++job.search_probes;
+      const DecompressResult d = decompress_geometry_image(whole.bytes, {.max_bytes = bytes});
+      return compare_meshes(*reference, *tree, d.remesh, probe).psnr_db;
+    };
+    std::int64_t lo = whole.header_bytes + 8, hi = static_cast<std::int64_t>(whole.bytes.size());
+    std::int64_t chosen = hi;
+    if (psnr_at(hi) >= options.target_psnr_db) {
+      if (psnr_at(lo) >= options.target_psnr_db) {
+        chosen = lo;
+      } else {
+        for (int it = 0; it < 14 && hi - lo > std::max<std::int64_t>(8, lo / 100); ++it) {
+          const std::int64_t mid = static_cast<std::int64_t>(std::sqrt(double(lo) * double(hi)));
+          (psnr_at(mid) >= options.target_psnr_db ? hi : lo) = mid;
+          report_progress(progress, "compress: rate search", (it + 1) / 14.0);
+        }
+        chosen = hi;
+      }
+    }
+    CompressOptions fit = options.compress;
+    fit.max_bytes = chosen == static_cast<std::int64_t>(whole.bytes.size()) ? 0 : chosen;
+    job.compressed = fit.max_bytes == 0 ? whole : compress_geometry_image(image, fit);
+  } else {
+    job.compressed = compress_geometry_image(image, options.compress);
+  }
+  job.seconds_encode = job.compressed.seconds;
+  report_progress(progress, "compress: decode", 0.0);
+  job.decoded = decompress_geometry_image(job.compressed.bytes);
+  job.seconds_decode = job.decoded.seconds;
+  if (reference) {
+    job.accuracy = compare_meshes(*reference, *tree, job.decoded.remesh, options.compare, progress);
+    job.measured = true;
+  }
+  job.seconds = total.seconds();
+  return job;
+}
+
+DecompressJobResult decompress_job(std::span<const std::uint8_t> file,
+                                   const DecompressOptions& options, const Mesh* reference,
+                                   const CompareOptions& compare, const Progress& progress) {
+  Stopwatch total;
+  DecompressJobResult job;
+  DecompressOptions o = options;
+  o.remesh = true;
+  job.decoded = decompress_geometry_image(file, o);
+  if (reference) {
+    job.accuracy = compare_meshes(*reference, job.decoded.remesh, compare, progress);
+    job.measured = true;
+  }
+  job.seconds = total.seconds();
+  return job;
 }
 
 }  // namespace globe

@@ -58,8 +58,10 @@ struct CompressOptions {
   /// far below the remeshing error of an n = 128 image (~80 dB against the input mesh).
   int quantization_bits = 16;
   /// Bit planes coded in (x, y, z) before the switch to local frames (stage A); 0 disables the
-  /// frames (all planes in x, y, z, no normal weighting).
-  int frame_planes = 6;
+  /// frames (all planes in x, y, z, no normal weighting). 12 measured best on the bunny among
+  /// 0, 3, 6, 9, 12, 14, 16 (docs/compression.md): later frames are more accurate, earlier ones
+  /// weight more of the stream.
+  int frame_planes = 12;
   double normal_weight = 3.0;  ///< the normal component's weight in stage B (≥ 1)
   int levels = -1;             ///< wavelet levels (-1: as many as n allows)
 };
@@ -131,5 +133,47 @@ DecompressResult decompress_geometry_image(std::span<const std::uint8_t> file,
 /// split (octa: the domain's pattern; flat-octa: the shorter diagonal). Closed genus 0.
 Mesh gimz_remesh(const DomainGrid& grid, std::span<const Vec3> positions,
                  std::span<const std::uint8_t> valid);
+
+/// What `globe compress` does: compress (to options.max_bytes, or to the smallest prefix whose
+/// decoded remesh reaches `target_psnr_db` against `reference`), decode the result again and,
+/// with a reference, measure the decoded remesh against it.
+struct CompressJobOptions {
+  CompressOptions compress;
+  double target_psnr_db = 0.0;  ///< > 0: search the byte count (needs a reference)
+  /// Accuracy of the report; the PSNR search uses 1/5 of the samples per probe.
+  CompareOptions compare{.samples = 500'000};
+};
+
+struct CompressJobResult {
+  CompressResult compressed;
+  DecompressResult decoded;  ///< the file decoded back (its remesh is what the file gives)
+  bool measured = false;     ///< accuracy was measured (a reference was given)
+  CompareResult accuracy;    ///< reference vs decoded remesh
+  int search_probes = 0;     ///< decodes tried by the PSNR search
+  double seconds_encode = 0.0;
+  double seconds_decode = 0.0;
+  double seconds = 0.0;
+};
+
+/// Throws like compress_geometry_image; InvalidInput when target_psnr_db > 0 without a reference.
+/// When the PSNR target is above what the whole stream reaches, the whole stream is kept (the
+/// report's psnr_db says what it reached).
+CompressJobResult compress_job(const GeometryImageView& image, const CompressJobOptions& options,
+                               const Mesh* reference = nullptr, const Progress& progress = {});
+
+struct DecompressJobResult {
+  DecompressResult decoded;
+  bool measured = false;
+  CompareResult accuracy;  ///< reference vs decoded remesh (when a reference was given)
+  double seconds = 0.0;
+};
+
+/// What `globe decompress` does: decompress_geometry_image, then the accuracy against
+/// `reference` when given. Throws like decompress_geometry_image and compare_meshes.
+DecompressJobResult decompress_job(std::span<const std::uint8_t> file,
+                                   const DecompressOptions& options,
+                                   const Mesh* reference = nullptr,
+                                   const CompareOptions& compare = {.samples = 500'000},
+                                   const Progress& progress = {});
 
 }  // namespace globe

@@ -1,5 +1,5 @@
 // Adaptive binary range coder (the carry-propagating low/range scheme of Martin 1979 as used by
-// LZMA): 12-bit probabilities adapted by 1/32 of the error after each bit. The decoder reads
+// LZMA): 15-bit probabilities adapted by 1/32 of the error after each bit. The decoder reads
 // zeros past the end of its input and counts them, so a truncated stream decodes its prefix and
 // the caller stops once overrun() is set.
 #pragma once
@@ -10,7 +10,7 @@
 
 namespace globe::detail {
 
-constexpr int kProbBits = 12;
+constexpr int kProbBits = 15;
 constexpr std::uint16_t kProbHalf = 1u << (kProbBits - 1);
 constexpr int kAdaptShift = 5;
 
