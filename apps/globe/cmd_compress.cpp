@@ -69,6 +69,7 @@ void run_compress(const CompressArgs& a) {
   } else {
     // Remesh first: validation and hole filling as `globe remesh` does, then parametrize and
     // sample the coder's domain.
+    check_compress_options({.coder = coder}, a.n);
     const Mesh raw = read_mesh(a.input);
     const PipelineInput pin = prepare_for_pipeline(raw, {});
     RemeshOptions o;

@@ -445,6 +445,10 @@ DomainType gimz_coder_domain(GimzCoder coder) {
   return coder == GimzCoder::Image ? DomainType::FlatOctahedron : DomainType::Octahedron;
 }
 
+void check_compress_options(const CompressOptions& options, int n) {
+  max_wavelet_levels(kind_of(options.coder), n);
+}
+
 CompressResult compress_geometry_image(const GeometryImageView& image,
                                        const CompressOptions& options) {
   Stopwatch clock;
@@ -773,7 +777,11 @@ CompressJobResult compress_job(const GeometryImageView& image, const CompressJob
     auto psnr_at = [&](std::int64_t bytes) {
       ++job.search_probes;
       const DecompressResult d = decompress_geometry_image(whole.bytes, {.max_bytes = bytes});
-      return compare_meshes(*reference, *tree, d.remesh, probe).psnr_db;
+      try {
+        return compare_meshes(*reference, *tree, d.remesh, probe).psnr_db;
+      } catch (const Error&) {
+        return 0.0;  // a prefix too short to leave the centre: the remesh has no area
+      }
     };
     std::int64_t lo = whole.header_bytes + 8, hi = static_cast<std::int64_t>(whole.bytes.size());
     std::int64_t chosen = hi;

@@ -66,6 +66,10 @@ struct CompressOptions {
   int levels = -1;             ///< wavelet levels (-1: as many as n allows)
 };
 
+/// Throws globe::Error(InvalidInput) when options cannot compress an image of this n (the
+/// spherical coder needs a power of two), so a caller can check before remeshing.
+void check_compress_options(const CompressOptions& options, int n);
+
 /// The header of a .gimz file (docs/compression.md).
 struct GimzHeader {
   std::uint8_t version = 1;
