@@ -756,6 +756,15 @@ Mesh gimz_remesh(const DomainGrid& grid, std::span<const Vec3> positions,
   return build_remesh(grid, s, {.cell_diagonal_02 = diag}).mesh;
 }
 
+namespace {
+// A prefix of a few bytes leaves every sample at the box centre: nothing to measure.
+bool has_area(const Mesh& m) {
+  for (Index f = 0; f < m.n_faces(); ++f)
+    if (face_area(m, f) > 0) return true;
+  return false;
+}
+}  // namespace
+
 CompressJobResult compress_job(const GeometryImageView& image, const CompressJobOptions& options,
                                const Mesh* reference, const Progress& progress) {
   Stopwatch total;
@@ -807,7 +816,7 @@ CompressJobResult compress_job(const GeometryImageView& image, const CompressJob
   report_progress(progress, "compress: decode", 0.0);
   job.decoded = decompress_geometry_image(job.compressed.bytes);
   job.seconds_decode = job.decoded.seconds;
-  if (reference) {
+  if (reference && has_area(job.decoded.remesh)) {
     job.accuracy = compare_meshes(*reference, *tree, job.decoded.remesh, options.compare, progress);
     job.measured = true;
   }
@@ -823,7 +832,7 @@ DecompressJobResult decompress_job(std::span<const std::uint8_t> file,
   DecompressOptions o = options;
   o.remesh = true;
   job.decoded = decompress_geometry_image(file, o);
-  if (reference) {
+  if (reference && has_area(job.decoded.remesh)) {
     job.accuracy = compare_meshes(*reference, job.decoded.remesh, compare, progress);
     job.measured = true;
   }

@@ -151,7 +151,9 @@ struct CompressJobOptions {
 struct CompressJobResult {
   CompressResult compressed;
   DecompressResult decoded;  ///< the file decoded back (its remesh is what the file gives)
-  bool measured = false;     ///< accuracy was measured (a reference was given)
+  /// Accuracy was measured: a reference was given and the decoded remesh has area (a prefix of a
+  /// few bytes decodes to the box centre).
+  bool measured = false;
   CompareResult accuracy;    ///< reference vs decoded remesh
   int search_probes = 0;     ///< decodes tried by the PSNR search
   double seconds_encode = 0.0;
@@ -167,7 +169,7 @@ CompressJobResult compress_job(const GeometryImageView& image, const CompressJob
 
 struct DecompressJobResult {
   DecompressResult decoded;
-  bool measured = false;
+  bool measured = false;   ///< as CompressJobResult::measured
   CompareResult accuracy;  ///< reference vs decoded remesh (when a reference was given)
   double seconds = 0.0;
 };
