@@ -13,9 +13,9 @@
 #include "globe/core/error.h"
 #include "globe/gim/folder.h"
 #include "globe/mesh/io.h"
+#include "globe/mesh/prepare.h"
 #include "globe/remesh/remesh.h"
 #include "globe/sphere/parametrize.h"
-#include "pipeline_input.h"
 
 namespace globe::cli {
 
@@ -71,7 +71,7 @@ void run_compress(const CompressArgs& a) {
     // sample the coder's domain.
     check_compress_options({.coder = coder}, a.n);
     const Mesh raw = read_mesh(a.input);
-    const PipelineInput pin = prepare_for_pipeline(raw, {});
+    const PreparedInput pin = prepare_input(raw);
     RemeshOptions o;
     o.domain = domain;
     o.n = a.n;

@@ -154,8 +154,8 @@ struct CompressJobResult {
   /// Accuracy was measured: a reference was given and the decoded remesh has area (a prefix of a
   /// few bytes decodes to the box centre).
   bool measured = false;
-  CompareResult accuracy;    ///< reference vs decoded remesh
-  int search_probes = 0;     ///< decodes tried by the PSNR search
+  CompareResult accuracy;  ///< reference vs decoded remesh
+  int search_probes = 0;   ///< decodes tried by the PSNR search
   double seconds_encode = 0.0;
   double seconds_decode = 0.0;
   double seconds = 0.0;
