@@ -17,8 +17,6 @@ option(GLOBE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GLOBE_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(GLOBE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GLOBE_BUILD_PYTHON "Build the Python module (pybind11-dev, python3-dev, python3-numpy)" ON)
-# The stage libraries are linked into the Python extension (a shared object) as well.
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GlobeDependencies)
@@ -41,7 +39,7 @@ endif()
 
 # ---- the library: one static library per pipeline stage (src/<stage>/*.cpp, globbed so a stage
 # can grow without touching this file), linked in dependency order; globe::globe is all of them.
-set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh compress)
+set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh smooth compress)
 set(GLOBE_DEPS_core)
 set(GLOBE_DEPS_mesh core)
 set(GLOBE_DEPS_pm mesh)
@@ -51,6 +49,7 @@ set(GLOBE_DEPS_gim domain)
 set(GLOBE_DEPS_metrics mesh)
 set(GLOBE_DEPS_remesh gim metrics)
 set(GLOBE_DEPS_compress remesh)
+set(GLOBE_DEPS_smooth remesh)
 add_library(globe INTERFACE)
 add_library(globe::globe ALIAS globe)
 target_compile_features(globe INTERFACE cxx_std_20)
@@ -74,6 +73,8 @@ endforeach()
 # The .gimz header checksum is zlib's CRC-32.
 globe_require(ZLIB zlib1g-dev)
 target_link_libraries(globe_compress PRIVATE ZLIB::ZLIB)
+# The smooth stage's GLSL evaluator (shaders/*.glsl, embedded into globe_smooth).
+add_subdirectory(shaders)
 
 # The optimized domain maps (data/domain_maps/*.gdm, made by scripts/make-domain-maps) are
 # compiled into globe_domain, so an installed or moved library never looks for a source tree.

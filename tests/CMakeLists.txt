@@ -39,7 +39,7 @@ foreach(dir ${GLOBE_TEST_STAGES})
   elseif(stage STREQUAL "mesh")
     target_compile_definitions(test_${stage} PRIVATE GLOBE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
-  # Suites in tests/<name>_long/ (minutes on real models) also carry the label `long`.
+  # Suites named *_long also carry the label `long` (ctest -LE long leaves them out).
   set(labels ${stage})
   if(stage MATCHES "_long$")
     list(APPEND labels long)

@@ -39,4 +39,5 @@ void register_compare_command(CLI::App& app);
 void register_lod_command(CLI::App& app);
 void register_compress_command(CLI::App& app);
 void register_decompress_command(CLI::App& app);
+void register_smooth_command(CLI::App& app);
 }  // namespace globe::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   globe::cli::register_lod_command(app);
   globe::cli::register_compress_command(app);
   globe::cli::register_decompress_command(app);
+  globe::cli::register_smooth_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
