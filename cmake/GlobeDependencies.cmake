@@ -16,6 +16,8 @@ globe_require(Eigen3 libeigen3-dev NO_MODULE)
 globe_require(nlohmann_json nlohmann-json3-dev)
 globe_require(TBB libtbb-dev)
 globe_require(Threads libc6-dev)
+# glTF 2.0 writing (morph.glb): Debian's tinygltf shared library.
+globe_require(TinyGLTF libtinygltf-dev)
 # The CLI only.
 globe_require(CLI11 libcli11-dev)
 
@@ -38,5 +40,6 @@ set_target_properties(globe_thirdparty_public PROPERTIES EXPORT_NAME thirdparty_
 
 add_library(globe_thirdparty_private INTERFACE)
 target_compile_definitions(globe_thirdparty_private INTERFACE _USE_MATH_DEFINES)
-target_link_libraries(globe_thirdparty_private INTERFACE globe::cholmod globe::tinyexr globe::stb)
+target_link_libraries(globe_thirdparty_private INTERFACE globe::cholmod globe::tinyexr globe::stb
+  globe::tinygltf)
 set_target_properties(globe_thirdparty_private PROPERTIES EXPORT_NAME thirdparty_private)

@@ -52,3 +52,18 @@ else()
   list(APPEND GLOBE_MISSING_LINK_LIBRARIES stb)
   list(APPEND GLOBE_MISSING_LINK_PACKAGES libstb-dev)
 endif()
+
+# tinygltf (the mesh stage's .glb writer): Debian ships it as a shared library (libtinygltf-dev).
+find_path(GLOBE_TINYGLTF_INCLUDE_DIR tiny_gltf.h)
+find_library(GLOBE_TINYGLTF_LIBRARY NAMES tinygltf)
+if(GLOBE_TINYGLTF_INCLUDE_DIR AND GLOBE_TINYGLTF_LIBRARY)
+  if(NOT TARGET globe::tinygltf)
+    add_library(globe::tinygltf UNKNOWN IMPORTED)
+    set_target_properties(globe::tinygltf PROPERTIES
+      IMPORTED_LOCATION "${GLOBE_TINYGLTF_LIBRARY}"
+      INTERFACE_INCLUDE_DIRECTORIES "${GLOBE_TINYGLTF_INCLUDE_DIR}")
+  endif()
+else()
+  list(APPEND GLOBE_MISSING_LINK_LIBRARIES tinygltf)
+  list(APPEND GLOBE_MISSING_LINK_PACKAGES libtinygltf-dev)
+endif()

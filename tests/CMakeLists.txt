@@ -36,6 +36,9 @@ foreach(dir ${GLOBE_TEST_STAGES})
   endif()
   if(stage STREQUAL "robustness")
     target_compile_definitions(test_${stage} PRIVATE GLOBE_CLI="$<TARGET_FILE:globe_cli>")
+  elseif(stage STREQUAL "morph")
+    # reads morph.glb back with tinygltf
+    target_link_libraries(test_${stage} PRIVATE TinyGLTF::TinyGLTF)
   elseif(stage STREQUAL "mesh")
     target_compile_definitions(test_${stage} PRIVATE GLOBE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
@@ -47,5 +50,7 @@ foreach(dir ${GLOBE_TEST_STAGES})
   gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endforeach()
 
+# Browser and glTF-validator tests (node + chromium; tests/browser/CMakeLists.txt).
+add_subdirectory(browser)
 # tests/install: the installed package works on its own (label install).
 add_subdirectory(install)

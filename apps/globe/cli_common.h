@@ -40,4 +40,8 @@ void register_lod_command(CLI::App& app);
 void register_compress_command(CLI::App& app);
 void register_decompress_command(CLI::App& app);
 void register_smooth_command(CLI::App& app);
+void register_batch_command(CLI::App& app);
+void register_morph_command(CLI::App& app);
+void register_render_command(CLI::App& app);
+void register_view_command(CLI::App& app);
 }  // namespace globe::cli

@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
   globe::cli::register_compress_command(app);
   globe::cli::register_decompress_command(app);
   globe::cli::register_smooth_command(app);
+  globe::cli::register_batch_command(app);
+  globe::cli::register_morph_command(app);
+  globe::cli::register_render_command(app);
+  globe::cli::register_view_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
