@@ -39,7 +39,7 @@ endif()
 
 # ---- the library: one static library per pipeline stage (src/<stage>/*.cpp, globbed so a stage
 # can grow without touching this file), linked in dependency order; globe::globe is all of them.
-set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh render smooth morph)
+set(GLOBE_STAGES core mesh pm sphere domain gim metrics remesh render smooth morph compress)
 set(GLOBE_DEPS_core)
 set(GLOBE_DEPS_mesh core)
 set(GLOBE_DEPS_pm mesh)
@@ -48,6 +48,7 @@ set(GLOBE_DEPS_domain sphere)
 set(GLOBE_DEPS_gim domain)
 set(GLOBE_DEPS_metrics mesh)
 set(GLOBE_DEPS_remesh gim metrics)
+set(GLOBE_DEPS_compress remesh)
 set(GLOBE_DEPS_render remesh)
 set(GLOBE_DEPS_smooth remesh)
 set(GLOBE_DEPS_morph remesh)
@@ -73,6 +74,9 @@ endforeach()
 # morph.glb (morph/morphable.h) is written through Debian's tinygltf shared library.
 target_link_libraries(globe_morph PRIVATE TinyGLTF::TinyGLTF)
 
+# The .gimz header checksum is zlib's CRC-32.
+globe_require(ZLIB zlib1g-dev)
+target_link_libraries(globe_compress PRIVATE ZLIB::ZLIB)
 # The smooth stage's GLSL evaluator (shaders/*.glsl, embedded into globe_smooth).
 add_subdirectory(shaders)
 
