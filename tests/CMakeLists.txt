@@ -35,7 +35,8 @@ foreach(dir ${GLOBE_TEST_STAGES})
     add_dependencies(test_${stage} globe_cli)
   endif()
   if(stage STREQUAL "robustness")
-    target_compile_definitions(test_${stage} PRIVATE GLOBE_CLI="$<TARGET_FILE:globe_cli>")
+    target_compile_definitions(test_${stage} PRIVATE GLOBE_CLI="$<TARGET_FILE:globe_cli>"
+      GLOBE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   elseif(stage STREQUAL "morph")
     # reads morph.glb back with tinygltf
     target_link_libraries(test_${stage} PRIVATE TinyGLTF::TinyGLTF)

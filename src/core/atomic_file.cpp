@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 void write_file_atomically(const fs::path& path,
                            const std::function<void(const fs::path& temp)>& write) {
   static std::atomic<unsigned> counter{0};
-  // Keep the extension last: format writers (OpenMesh, stb) choose the format from it.
+  // Keep the extension last: format writers (stb, tinyexr) choose the format from it.
   fs::path temp = path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" +
                                         std::to_string(counter++) + "-" + path.filename().string());
   try {

@@ -330,7 +330,8 @@ Mesh parse_off(std::string_view bytes, const std::string& name, const ReadOption
         has_n = true;
         prefix = prefix.substr(1);
       }
-      if (!prefix.empty()) fail(name, "unsupported OFF variant '" + printable_excerpt(k) + "' (only [ST][C][N]OFF)");
+      if (!prefix.empty())
+        fail(name, "unsupported OFF variant '" + printable_excerpt(k) + "' (only [ST][C][N]OFF)");
       if (in.token() == "BINARY") fail(name, "binary OFF is not supported");
     }
   }
@@ -585,13 +586,15 @@ class PlyReader {
         if (!text_.read_int(i)) {
           double d;
           if (!text_.read_double(d) || d != std::floor(d) || std::fabs(d) > 9e18)
-            fail_at(name_, line(), "expected an integer, got '" + printable_excerpt(text_.token()) + "'");
+            fail_at(name_, line(),
+                    "expected an integer, got '" + printable_excerpt(text_.token()) + "'");
           i = static_cast<std::int64_t>(d);
         }
         out = static_cast<double>(i);
       } else {
         if (!text_.read_double(out))
-          fail_at(name_, line(), "expected a number, got '" + printable_excerpt(text_.token()) + "'");
+          fail_at(name_, line(),
+                  "expected a number, got '" + printable_excerpt(text_.token()) + "'");
         // Same value as the binary encoding of this property would give.
         if (t == PlyType::Float32) out = static_cast<double>(to_float(out));
       }
@@ -668,7 +671,8 @@ Mesh parse_ply(std::string_view bytes, const std::string& name, const ReadOption
         fail_at(name, h.line(), "bad element count for '" + printable_excerpt(e.name) + "'");
       if (e.count > options.max_elements)
         fail_at(name, h.line(),
-                "element '" + printable_excerpt(e.name) + "' count " + std::to_string(e.count) + " exceeds the limit");
+                "element '" + printable_excerpt(e.name) + "' count " + std::to_string(e.count) +
+                    " exceeds the limit");
       elements.push_back(std::move(e));
     } else if (key == "property") {
       if (elements.empty()) fail_at(name, h.line(), "property before any element");
@@ -1005,8 +1009,7 @@ Mesh parse_stl_ascii(std::string_view bytes, const std::string& name, const Read
       if (in_facet) fail_at(name, in.line(), "'" + printable_excerpt(key) + "' inside a facet");
     } else if (key == "outer" || key == "endloop") {
     } else {
-      fail_at(name, in.line(),
-              "unexpected text in ASCII STL '" + printable_excerpt(key) + "'");
+      fail_at(name, in.line(), "unexpected text in ASCII STL '" + printable_excerpt(key) + "'");
     }
     in.skip_line();
     if (static_cast<std::int64_t>(mesh.faces.size()) > options.max_elements)

@@ -40,9 +40,10 @@ if not SHARED_MODELS.is_dir():
 SUBSET = ["knight.obj", "cow.obj", "spot.obj", "dinosaur-4k.obj", "with-holes/knight-holed.obj",
           "not-genus0/eight.obj", "not-genus0/cow-pinched.obj"]
 FAST = ["-n", "16", "--effort", "0", "--samples", "20000"]
-# Fields that differ between two runs of the same mesh (timings, who ran it, where).
+# Fields that differ between two runs of the same mesh (timings, also every "seconds_*" key;
+# who ran it, where: "file" is a worker's copy with --ship).
 VOLATILE = {"seconds", "finished", "ended", "worker", "cached", "input_mtime_ns", "traceback", "outputs",
-            "threads", "row"}
+            "threads", "row", "file"}
 
 
 def shared_manifest():
@@ -109,7 +110,7 @@ def link_models(dest: pathlib.Path, files, models=None) -> pathlib.Path:
 
 def _strip(x):
     if isinstance(x, dict):
-        return {k: _strip(v) for k, v in x.items() if k not in VOLATILE}
+        return {k: _strip(v) for k, v in x.items() if k not in VOLATILE and not k.startswith("seconds_")}
     if isinstance(x, list):
         return [_strip(v) for v in x]
     return x

@@ -4,9 +4,9 @@
 #include <fstream>
 
 #include "globe/core/error.h"
+#include "globe/gim/image_io.h"
 #include "globe/mesh/shapes.h"
 #include "globe/metrics/compare.h"
-#include "globe/gim/image_io.h"
 #include "globe/remesh/remesh.h"
 #include "globe/remesh/sample.h"
 #include "remesh_test_util.h"

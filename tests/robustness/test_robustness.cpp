@@ -145,7 +145,7 @@ TEST(Robustness, EmptyAndMissingAndDirectoryInputs) {
 }
 
 TEST(Robustness, RegressionFiles) {
-  const fs::path dir = fs::path(__FILE__).parent_path() / "regressions";
+  const fs::path dir = fs::path(GLOBE_SOURCE_DIR) / "tests" / "robustness" / "regressions";
   if (!fs::exists(dir)) GTEST_SKIP() << "no regression files";
   const fs::path err = test::temp_dir() / "stderr.txt";
   std::size_t n = 0;

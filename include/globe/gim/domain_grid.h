@@ -37,7 +37,8 @@ struct DomainGrid {
   Index n_unique_ = 0;  ///< set by make_domain_grid
 };
 
-/// The grid of the n-tessellated domain. Throws globe::Error(InvalidInput) unless 1 ≤ n ≤ kMaxTessellation.
+/// The grid of the n-tessellated domain. Throws globe::Error(InvalidInput) unless 1 ≤ n ≤
+/// kMaxTessellation.
 DomainGrid make_domain_grid(DomainType type, int n);
 
 /// Grid index ↔ domain point. Grid position of a domain point (continuous; one of its duplicates).

@@ -43,5 +43,4 @@ nlohmann::json make_domain_maps(const std::filesystem::path& dir,
                                 const OptimizeDomainMapOptions& options = {},
                                 const Progress& progress = {});
 
-
 }  // namespace globe

@@ -40,12 +40,12 @@ struct RemeshJobOptions {
 };
 
 struct RemeshJobResult {
-  std::string input;      ///< the input's name (file path as given)
-  RemeshOptions options;  ///< as run: n resolved, modulate_metric as effective
-  Mesh mesh;              ///< the mesh that was remeshed (closed; hole faces flagged)
+  std::string input;                ///< the input's name (file path as given)
+  RemeshOptions options;            ///< as run: n resolved, modulate_metric as effective
+  Mesh mesh;                        ///< the mesh that was remeshed (closed; hole faces flagged)
   std::vector<Vec3> sphere_points;  ///< its parametrization (#V unit vectors, `mesh`'s numbering)
-  nlohmann::json holes;   ///< PreparedInput::hole_report()
-  RemeshResult result;    ///< geometry image, remesh, metrics
+  nlohmann::json holes;             ///< PreparedInput::hole_report()
+  RemeshResult result;              ///< geometry image, remesh, metrics
   /// S → M efficiency from the parametrization made here (used in the report when the remesh
   /// did not measure it); 0 with param_file.
   double stretch_efficiency_sm_param = 0.0;
