@@ -73,6 +73,7 @@ class MeshInfo:
     signed_volume: float
     seconds: float
     closed_genus0: bool
+    report: dict[str, Any]  # the CLI's `globe info --json`
 
 class Parametrization:
     mesh: Mesh
@@ -121,6 +122,7 @@ class CompareResult:
     psnr_db: float
     samples: int
     seconds: float
+    report: dict[str, Any]  # the CLI's `globe compare --json`
 
 class Domain:
     domain: str

@@ -18,9 +18,11 @@
 #include "globe/gim/domain_grid.h"
 #include "globe/gim/folder.h"
 #include "globe/mesh/analysis.h"
+#include "globe/mesh/info_job.h"
 #include "globe/mesh/io.h"
 #include "globe/mesh/prepare.h"
 #include "globe/metrics/compare.h"
+#include "globe/metrics/compare_job.h"
 #include "globe/remesh/lod.h"
 #include "globe/remesh/remesh.h"
 #include "globe/remesh/remesh_job.h"
@@ -291,7 +293,7 @@ void bind_all(py::module_& m) {
       "precision"_a = WriteOptions{}.precision, "vertex_properties"_a = py::none());
 
   // ---- info
-  py::class_<MeshInfo>(m, "MeshInfo", doc::info_class)
+  py::class_<MeshInfo>(m, "MeshInfo", py::dynamic_attr(), doc::info_class)
       .def_readonly("vertices", &MeshInfo::vertices)
       .def_readonly("referenced_vertices", &MeshInfo::referenced_vertices)
       .def_readonly("faces", &MeshInfo::faces)
@@ -329,9 +331,24 @@ void bind_all(py::module_& m) {
   m.def(
       "info",
       [](py::object mesh, py::object F) {
-        const std::shared_ptr<PyMesh> p = to_mesh(mesh, F);
-        py::gil_scoped_release release;
-        return analyze_mesh(p->mesh);
+        // A path goes through info_job(path) so that .report is the CLI's --json key for key
+        // (file, format, reader notes); arrays and Mesh objects report as an unnamed mesh.
+        const py::module_ os = py::module_::import("os");
+        const bool is_path = F.is_none() && (py::isinstance<py::str>(mesh) ||
+                                             py::isinstance(mesh, os.attr("PathLike")));
+        InfoJobResult r;
+        if (is_path) {
+          const std::string path = py::str(os.attr("fspath")(mesh));
+          py::gil_scoped_release release;
+          r = info_job(std::filesystem::path(path));
+        } else {
+          const std::shared_ptr<PyMesh> p = to_mesh(mesh, F);
+          py::gil_scoped_release release;
+          r = info_job(p->mesh, "");
+        }
+        py::object out = py::cast(r.info);
+        out.attr("report") = to_python(r.report());
+        return out;
       },
       doc::info, "mesh"_a, "F"_a = py::none());
 
@@ -655,7 +672,7 @@ void bind_all(py::module_& m) {
       "dir"_a, doc::read_geometry_image);
 
   // ---- compare
-  py::class_<CompareResult>(m, "CompareResult", doc::compare_class)
+  py::class_<CompareResult>(m, "CompareResult", py::dynamic_attr(), doc::compare_class)
       .def_readonly("rms_a_to_b", &CompareResult::rms_a_to_b)
       .def_readonly("rms_b_to_a", &CompareResult::rms_b_to_a)
       .def_readonly("rms_symmetric", &CompareResult::rms_symmetric)
@@ -679,9 +696,16 @@ void bind_all(py::module_& m) {
          py::object progress) {
         const std::shared_ptr<PyMesh> ma = to_mesh(a), mb = to_mesh(b);
         if (samples < 1) throw py::value_error("samples: must be >= 1");
-        return run_released(progress, [&](const Progress& pr) {
-          return compare_meshes(ma->mesh, mb->mesh, {.samples = samples, .seed = seed}, pr);
+        CompareJobResult job;
+        job.a = py::str(a);
+        job.b = py::str(b);
+        job.options = {.samples = samples, .seed = seed};
+        job.result = run_released(progress, [&](const Progress& pr) {
+          return compare_meshes(ma->mesh, mb->mesh, job.options, pr);
         });
+        py::object out = py::cast(job.result);
+        out.attr("report") = to_python(job.report());  // the CLI's --json, key for key
+        return out;
       },
       doc::compare, "a"_a, "b"_a, py::kw_only(), "samples"_a = compare_defaults.samples,
       "seed"_a = compare_defaults.seed, "progress"_a = py::none());

@@ -256,3 +256,23 @@ def test_parametrize_report_is_the_cli_report(spot_param, spot_path, tmp_path):
     assert mine.keys() == cli.keys()
     for key in ("stretch_efficiency", "vertices", "faces", "flipped_triangles", "effort"):
         assert mine[key] == cli[key], key
+
+
+def test_info_report_is_the_cli_report(spot_path):
+    cli = json.loads(run_cli("info", spot_path, "--json", "-q").stdout)
+    mine = globe.info(spot_path).report
+    assert mine.keys() == cli.keys()
+    drop = ("read_seconds", "analysis_seconds")
+    assert {k: v for k, v in mine.items() if k not in drop} == \
+        {k: v for k, v in cli.items() if k not in drop}
+
+
+def test_compare_report_is_the_cli_report(spot_path, tmp_path):
+    run_cli("remesh", spot_path, "-n", 8, "-o", tmp_path / "r", "--no-metrics", "-q")
+    remesh = tmp_path / "r" / "remesh.ply"
+    cli = json.loads(run_cli("compare", spot_path, remesh, "--samples", 5000, "--json",
+                             "-q").stdout)
+    mine = globe.compare(str(spot_path), str(remesh), samples=5000).report
+    assert mine.keys() == cli.keys()
+    assert {k: v for k, v in mine.items() if k != "seconds"} == \
+        {k: v for k, v in cli.items() if k != "seconds"}
