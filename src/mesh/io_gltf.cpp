@@ -12,50 +12,10 @@
 
 #include "globe/core/error.h"
 #include "globe/mesh/io.h"
+#include "mesh/detail/gltf_buffers.h"
 #include "mesh/detail/gltf_write.h"
 
 namespace globe::detail {
-
-namespace {
-
-constexpr int kArrayBuffer = 34962;         // GL_ARRAY_BUFFER
-constexpr int kElementArrayBuffer = 34963;  // GL_ELEMENT_ARRAY_BUFFER
-
-// Appends `bytes` to buffer 0 as a new buffer view (4-byte aligned) and returns its index.
-int add_view(tinygltf::Model& model, const void* bytes, std::size_t size, int target) {
-  auto& data = model.buffers[0].data;
-  while (data.size() % 4 != 0) data.push_back(0);
-  tinygltf::BufferView view;
-  view.buffer = 0;
-  view.byteOffset = data.size();
-  view.byteLength = size;
-  view.target = target;
-  const auto* p = static_cast<const unsigned char*>(bytes);
-  data.insert(data.end(), p, p + size);
-  model.bufferViews.push_back(view);
-  return static_cast<int>(model.bufferViews.size() - 1);
-}
-
-template <int N>
-int add_float_accessor(tinygltf::Model& model, const std::vector<float>& values, bool min_max) {
-  tinygltf::Accessor a;
-  a.bufferView = add_view(model, values.data(), values.size() * sizeof(float), kArrayBuffer);
-  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  a.count = values.size() / N;
-  a.type = N == 2 ? TINYGLTF_TYPE_VEC2 : TINYGLTF_TYPE_VEC3;
-  if (min_max) {
-    a.minValues.assign(N, std::numeric_limits<double>::infinity());
-    a.maxValues.assign(N, -std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      a.minValues[i % N] = std::min(a.minValues[i % N], double(values[i]));
-      a.maxValues[i % N] = std::max(a.maxValues[i % N], double(values[i]));
-    }
-  }
-  model.accessors.push_back(a);
-  return static_cast<int>(model.accessors.size() - 1);
-}
-
-}  // namespace
 
 std::string format_glb(const Mesh& mesh, const WriteOptions& options) {
   const std::size_t nv = mesh.positions.size();
@@ -85,7 +45,8 @@ std::string format_glb(const Mesh& mesh, const WriteOptions& options) {
   for (std::size_t v = 0; v < nv; ++v)
     for (int k = 0; k < 3; ++k)
       xyz[v * 3 + k] = static_cast<float>(mesh.positions[v][k] - center[k]);
-  prim.attributes["POSITION"] = add_float_accessor<3>(model, xyz, true);
+  prim.attributes["POSITION"] =
+      add_gltf_floats(model, xyz, 3, TINYGLTF_TYPE_VEC3, kGltfArrayBuffer, true);
 
   if (write_normals) {
     // Face normals summed per vertex stand in for zero or non-finite stored normals.
@@ -110,7 +71,8 @@ std::string format_glb(const Mesh& mesh, const WriteOptions& options) {
       n /= len;
       for (int k = 0; k < 3; ++k) nrm[v * 3 + k] = n[k];
     }
-    prim.attributes["NORMAL"] = add_float_accessor<3>(model, nrm, false);
+    prim.attributes["NORMAL"] =
+        add_gltf_floats(model, nrm, 3, TINYGLTF_TYPE_VEC3, kGltfArrayBuffer, false);
   }
   if (write_colors) {
     std::vector<float> rgb(nv * 3);
@@ -119,7 +81,8 @@ std::string format_glb(const Mesh& mesh, const WriteOptions& options) {
         const float c = mesh.colors[v][k];
         rgb[v * 3 + k] = c >= 0.0f ? std::min(c, 1.0f) : 0.0f;  // NaN -> 0
       }
-    prim.attributes["COLOR_0"] = add_float_accessor<3>(model, rgb, false);
+    prim.attributes["COLOR_0"] =
+        add_gltf_floats(model, rgb, 3, TINYGLTF_TYPE_VEC3, kGltfArrayBuffer, false);
   }
   if (write_texcoords) {
     // globe's texture coordinates have v up (OBJ, PLY); glTF's image origin is the top left.
@@ -128,7 +91,8 @@ std::string format_glb(const Mesh& mesh, const WriteOptions& options) {
       uv[v * 2] = static_cast<float>(mesh.texcoords[v].x());
       uv[v * 2 + 1] = static_cast<float>(1.0 - mesh.texcoords[v].y());
     }
-    prim.attributes["TEXCOORD_0"] = add_float_accessor<2>(model, uv, false);
+    prim.attributes["TEXCOORD_0"] =
+        add_gltf_floats(model, uv, 2, TINYGLTF_TYPE_VEC2, kGltfArrayBuffer, false);
   }
 
   if (mesh.faces.empty()) {
@@ -144,14 +108,14 @@ std::string format_glb(const Mesh& mesh, const WriteOptions& options) {
       for (const Face& f : mesh.faces)
         for (Index v : f) idx.push_back(static_cast<std::uint16_t>(v));
       a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-      a.bufferView = add_view(model, idx.data(), idx.size() * 2, kElementArrayBuffer);
+      a.bufferView = add_gltf_view(model, idx.data(), idx.size() * 2, kGltfElementArrayBuffer);
     } else {
       std::vector<std::uint32_t> idx;
       idx.reserve(a.count);
       for (const Face& f : mesh.faces)
         for (Index v : f) idx.push_back(static_cast<std::uint32_t>(v));
       a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-      a.bufferView = add_view(model, idx.data(), idx.size() * 4, kElementArrayBuffer);
+      a.bufferView = add_gltf_view(model, idx.data(), idx.size() * 4, kGltfElementArrayBuffer);
     }
     model.accessors.push_back(a);
     prim.indices = static_cast<int>(model.accessors.size() - 1);
@@ -166,7 +130,7 @@ std::string format_glb(const Mesh& mesh, const WriteOptions& options) {
     tinygltf::Image image;
     image.mimeType = "image/png";
     image.bufferView =
-        add_view(model, options.gltf_texture_png.data(), options.gltf_texture_png.size(), 0);
+        add_gltf_view(model, options.gltf_texture_png.data(), options.gltf_texture_png.size(), 0);
     model.bufferViews.back().target = 0;  // image data is no vertex or index buffer
     model.images.push_back(image);
     tinygltf::Sampler sampler;

@@ -11,6 +11,7 @@
 #include "globe/core/atomic_file.h"
 #include "globe/core/error.h"
 #include "globe/remesh/remesh.h"
+#include "mesh/detail/gltf_buffers.h"
 
 namespace globe {
 
@@ -109,45 +110,6 @@ std::vector<std::vector<double>> morph_path_weights(int models, int frames) {
 
 namespace {
 
-constexpr int kArrayBuffer = 34962;
-constexpr int kElementArrayBuffer = 34963;
-
-int add_view(tinygltf::Model& model, const void* bytes, size_t size, int target) {
-  auto& data = model.buffers[0].data;
-  data.resize((data.size() + 3) / 4 * 4, 0);
-  tinygltf::BufferView view;
-  view.buffer = 0;
-  view.byteOffset = data.size();
-  view.byteLength = size;
-  view.target = target;
-  const auto* p = static_cast<const unsigned char*>(bytes);
-  data.insert(data.end(), p, p + size);
-  model.bufferViews.push_back(view);
-  return static_cast<int>(model.bufferViews.size()) - 1;
-}
-
-// A float accessor of `components` per element with min/max (the validator requires them for
-// POSITION, morph-target POSITION and animation inputs).
-int add_floats(tinygltf::Model& model, const std::vector<float>& values, int components,
-               int gltf_type, int target, bool min_max) {
-  tinygltf::Accessor a;
-  a.bufferView = add_view(model, values.data(), values.size() * sizeof(float), target);
-  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  a.type = gltf_type;
-  a.count = values.size() / components;
-  if (min_max) {
-    a.minValues.assign(components, std::numeric_limits<double>::infinity());
-    a.maxValues.assign(components, -std::numeric_limits<double>::infinity());
-    for (size_t i = 0; i < values.size(); ++i) {
-      const int c = static_cast<int>(i % components);
-      a.minValues[c] = std::min<double>(a.minValues[c], values[i]);
-      a.maxValues[c] = std::max<double>(a.maxValues[c], values[i]);
-    }
-  }
-  model.accessors.push_back(a);
-  return static_cast<int>(model.accessors.size()) - 1;
-}
-
 // Unit float normals: renormalized after the conversion to float so that the validator's
 // unit-length check (|n| − 1 < 5e-4) holds; a zero normal becomes +z.
 std::vector<float> float_normals(const std::vector<Vec3>& normals) {
@@ -199,13 +161,15 @@ void write_morph_glb(const std::filesystem::path& path, const MorphableGeometryI
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.attributes["POSITION"] =
-      add_floats(model, pos[0], 3, TINYGLTF_TYPE_VEC3, kArrayBuffer, true);
-  prim.attributes["NORMAL"] = add_floats(model, nrm[0], 3, TINYGLTF_TYPE_VEC3, kArrayBuffer, false);
+      detail::add_gltf_floats(model, pos[0], 3, TINYGLTF_TYPE_VEC3, detail::kGltfArrayBuffer, true);
+  prim.attributes["NORMAL"] = detail::add_gltf_floats(model, nrm[0], 3, TINYGLTF_TYPE_VEC3,
+                                                      detail::kGltfArrayBuffer, false);
   if (morph.has_colors()) {
     std::vector<float> col(3 * static_cast<size_t>(nv));
     for (Index v = 0; v < nv; ++v)
       for (int c = 0; c < 3; ++c) col[3 * v + c] = std::clamp(morph.colors[0][v][c], 0.0f, 1.0f);
-    prim.attributes["COLOR_0"] = add_floats(model, col, 3, TINYGLTF_TYPE_VEC3, kArrayBuffer, false);
+    prim.attributes["COLOR_0"] =
+        detail::add_gltf_floats(model, col, 3, TINYGLTF_TYPE_VEC3, detail::kGltfArrayBuffer, false);
   }
   {
     std::vector<std::uint32_t> idx;
@@ -213,7 +177,8 @@ void write_morph_glb(const std::filesystem::path& path, const MorphableGeometryI
     for (const Face& f : morph.faces)
       for (Index c : f) idx.push_back(static_cast<std::uint32_t>(c));
     tinygltf::Accessor a;
-    a.bufferView = add_view(model, idx.data(), idx.size() * 4, kElementArrayBuffer);
+    a.bufferView =
+        detail::add_gltf_view(model, idx.data(), idx.size() * 4, detail::kGltfElementArrayBuffer);
     a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
     a.type = TINYGLTF_TYPE_SCALAR;
     a.count = idx.size();
@@ -225,8 +190,10 @@ void write_morph_glb(const std::filesystem::path& path, const MorphableGeometryI
     for (size_t i = 0; i < dp.size(); ++i) dp[i] = pos[m][i] - pos[0][i];
     for (size_t i = 0; i < dn.size(); ++i) dn[i] = nrm[m][i] - nrm[0][i];
     std::map<std::string, int> target;
-    target["POSITION"] = add_floats(model, dp, 3, TINYGLTF_TYPE_VEC3, kArrayBuffer, true);
-    target["NORMAL"] = add_floats(model, dn, 3, TINYGLTF_TYPE_VEC3, kArrayBuffer, false);
+    target["POSITION"] =
+        detail::add_gltf_floats(model, dp, 3, TINYGLTF_TYPE_VEC3, detail::kGltfArrayBuffer, true);
+    target["NORMAL"] =
+        detail::add_gltf_floats(model, dn, 3, TINYGLTF_TYPE_VEC3, detail::kGltfArrayBuffer, false);
     prim.targets.push_back(std::move(target));
   }
   tinygltf::Material mat;
@@ -261,8 +228,8 @@ void write_morph_glb(const std::filesystem::path& path, const MorphableGeometryI
       for (int t = 1; t < k; ++t) values.push_back(t == m ? 1.0f : 0.0f);
     }
     tinygltf::AnimationSampler sampler;
-    sampler.input = add_floats(model, times, 1, TINYGLTF_TYPE_SCALAR, 0, true);
-    sampler.output = add_floats(model, values, 1, TINYGLTF_TYPE_SCALAR, 0, false);
+    sampler.input = detail::add_gltf_floats(model, times, 1, TINYGLTF_TYPE_SCALAR, 0, true);
+    sampler.output = detail::add_gltf_floats(model, values, 1, TINYGLTF_TYPE_SCALAR, 0, false);
     sampler.interpolation = "LINEAR";
     tinygltf::AnimationChannel channel;
     channel.sampler = 0;
