@@ -13,6 +13,7 @@
 #include "globe/remesh/remesh.h"
 #include "globe/smooth/smooth.h"
 #include "globe/sphere/parametrize.h"
+#include "smooth/smooth_test_util.h"
 #include "support/fixtures.h"
 
 namespace globe {
@@ -20,21 +21,8 @@ namespace {
 
 const char* const kModels[] = {"spot", "cow", "bunny-7k", "dinosaur-4k", "fandisk"};
 
-// The flat-octa geometry image of a shared model at n (effort-0 parametrization), cached.
 const std::vector<Vec3>& model_image(const std::string& name, int n) {
-  static std::map<std::pair<std::string, int>, std::vector<Vec3>> cache;
-  auto& img = cache[{name, n}];
-  if (img.empty()) {
-    const Mesh mesh = read_mesh(test::shared_models_dir() / (name + ".obj"));
-    const auto param = parametrize_sphere(mesh, {.effort = 0});
-    RemeshOptions ro;
-    ro.domain = DomainType::FlatOctahedron;
-    ro.n = n;
-    ro.metrics = false;
-    ro.stretch_sm = false;
-    img = remesh_geometry_image(mesh, param.sphere_points, ro).samples.positions;
-  }
-  return img;
+  return test::flat_octa_model_image(name, n);
 }
 
 double rel(const Vec3& a, const Vec3& b, double scale) {

@@ -8,26 +8,14 @@
 #include "globe/remesh/remesh.h"
 #include "globe/smooth/smooth.h"
 #include "globe/sphere/parametrize.h"
+#include "smooth/smooth_test_util.h"
 #include "support/fixtures.h"
 
 namespace globe {
 namespace {
 
-// The flat-octa geometry image of a shared model at n (effort-0 parametrization), cached.
 const std::vector<Vec3>& model_image(const std::string& name, int n) {
-  static std::map<std::pair<std::string, int>, std::vector<Vec3>> cache;
-  auto& img = cache[{name, n}];
-  if (img.empty()) {
-    const Mesh mesh = read_mesh(test::shared_models_dir() / (name + ".obj"));
-    const auto param = parametrize_sphere(mesh, {.effort = 0});
-    RemeshOptions ro;
-    ro.domain = DomainType::FlatOctahedron;
-    ro.n = n;
-    ro.metrics = false;
-    ro.stretch_sm = false;
-    img = remesh_geometry_image(mesh, param.sphere_points, ro).samples.positions;
-  }
-  return img;
+  return test::flat_octa_model_image(name, n);
 }
 
 // Long (label `long`): R = 1025 is a closed genus-0 manifold too.
