@@ -1,7 +1,5 @@
-// Feature points, pin files and the feature-constraining homotopy on the sphere.
+// Feature points and pin files (the constraint itself: constrain.cpp).
 #include "globe/morph/features.h"
-
-#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
@@ -13,8 +11,6 @@
 #include <sstream>
 
 #include "globe/core/error.h"
-#include "globe/core/timer.h"
-#include "globe/sphere/optimize.h"
 
 namespace globe {
 
@@ -27,38 +23,6 @@ std::string strip_comment(const std::string& line) {
 
 bool blank(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); });
-}
-
-// Wendland's C² bump: 1 at r = 0, 0 with zero slope and curvature at r = 1.
-double bump(double r) {
-  if (r >= 1.0) return 0.0;
-  const double u = 1.0 - r;
-  return u * u * u * u * (4.0 * r + 1.0);
-}
-
-double angle_between(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
-// The point a fraction t along the great circle from a to b (unit vectors, not antipodal).
-Vec3 slerp(const Vec3& a, const Vec3& b, double t) {
-  const double theta = angle_between(a, b);
-  if (theta < 1e-15) return b;
-  const double s = std::sin(theta);
-  return ((std::sin((1.0 - t) * theta) / s) * a + (std::sin(t * theta) / s) * b).normalized();
-}
-
-Vec3 rotate(const Vec3& s, const Vec3& w) {
-  const double angle = w.norm();
-  if (angle == 0.0) return s;
-  return Eigen::AngleAxisd(angle, w / angle) * s;
-}
-
-Index count_flipped(const Mesh& mesh, const std::vector<Vec3>& s) {
-  Index n = 0;
-  for (const Face& f : mesh.faces)
-    if (!is_positive_spherical_triangle(s[f[0]], s[f[1]], s[f[2]])) ++n;
-  return n;
 }
 
 }  // namespace
@@ -113,30 +77,117 @@ std::vector<FeaturePoint> read_feature_file(const std::filesystem::path& path) {
   return out;
 }
 
-void read_pin_file(const std::filesystem::path& path, std::vector<Index>& vertices,
-                   std::vector<Vec3>& targets) {
+std::vector<PinPoint> read_pin_file(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw_io_error(path.string() + ": cannot open the pin file");
-  vertices.clear();
-  targets.clear();
+  std::vector<PinPoint> out;
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
     const std::string text = strip_comment(line);
     if (blank(text)) continue;
+    auto bad = [&](const std::string& why) {
+      throw_io_error(
+          path.string() + ":" + std::to_string(number) + ": " + why + " in '" +
+          printable_excerpt(line) +
+          "' (expected \"v INDEX x y z\", \"INDEX x y z\" or \"f FACE b0 b1 b2 x y z\")");
+    };
     std::istringstream ss(text);
-    long long v = -1;
-    Vec3 t;
-    std::string extra;
-    if (!(ss >> v >> t.x() >> t.y() >> t.z()) || (ss >> extra) || v < 0 || v > 2147483647 ||
-        !t.allFinite() || t.norm() < 1e-12)
-      throw_io_error(path.string() + ":" + std::to_string(number) +
-                     ": expected \"VERTEX x y z\" (a vertex index and a non-zero target point)");
-    vertices.push_back(static_cast<Index>(v));
-    targets.push_back(t.normalized());
+    std::vector<std::string> tokens;
+    for (std::string t; ss >> t;) tokens.push_back(t);
+    auto index = [&](const std::string& t) {
+      std::size_t used = 0;
+      long long v = -1;
+      try {
+        v = std::stoll(t, &used);
+      } catch (const std::logic_error&) {
+        used = 0;
+      }
+      if (used != t.size() || v < 0 || v > 2147483647)
+        bad("bad index '" + printable_excerpt(t) + "'");
+      return static_cast<Index>(v);
+    };
+    auto number_at = [&](std::size_t i) {
+      std::size_t used = 0;
+      double x = 0.0;
+      try {
+        x = std::stod(tokens[i], &used);
+      } catch (const std::logic_error&) {
+        used = 0;
+      }
+      if (used != tokens[i].size() || !std::isfinite(x))
+        bad("bad number '" + printable_excerpt(tokens[i]) + "'");
+      return x;
+    };
+    PinPoint p;
+    p.line = number;
+    std::size_t at = 0;
+    if (tokens[0] == "f") {
+      if (tokens.size() != 8) bad(std::to_string(tokens.size()) + " fields");
+      p.point.face = index(tokens[1]);
+      for (int c = 0; c < 3; ++c) p.point.bary[c] = number_at(2 + c);
+      at = 5;
+    } else {
+      at = tokens[0] == "v" ? 1 : 0;
+      if (tokens.size() != at + 4) bad(std::to_string(tokens.size()) + " fields");
+      p.point.vertex = index(tokens[at]);
+      ++at;
+    }
+    const Vec3 t(number_at(at), number_at(at + 1), number_at(at + 2));
+    if (t.norm() < 1e-12) bad("the target point is zero");
+    p.target = t.normalized();
+    out.push_back(p);
   }
-  if (vertices.empty()) throw_io_error(path.string() + ": no pinned vertices in the file");
+  if (out.empty()) throw_io_error(path.string() + ": no pins in the file");
+  return out;
+}
+
+void resolve_pins(Mesh& mesh, const std::filesystem::path& path, std::span<const PinPoint> pins,
+                  std::vector<Index>& vertices, std::vector<Vec3>& targets) {
+  const std::string file = path.string();
+  auto where = [&](std::size_t i) { return file + ":" + std::to_string(pins[i].line) + ": "; };
+  const Index nv = mesh.n_vertices(), nf = mesh.n_faces();
+  std::map<Index, std::size_t> by_vertex, by_face;
+  for (std::size_t i = 0; i < pins.size(); ++i) {
+    const FeaturePoint& p = pins[i].point;
+    if (p.vertex >= 0) {
+      if (p.vertex >= nv)
+        throw_invalid_input(where(i) + "vertex " + std::to_string(p.vertex) + " is out of range (" +
+                            mesh.name + " has " + std::to_string(nv) + " vertices, 0.." +
+                            std::to_string(nv - 1) + ")");
+      if (const auto [it, fresh] = by_vertex.emplace(p.vertex, i); !fresh)
+        throw_invalid_input(where(i) + "vertex " + std::to_string(p.vertex) +
+                            " is already pinned on line " + std::to_string(pins[it->second].line) +
+                            "; pin each vertex once");
+    } else {
+      if (p.face >= nf)
+        throw_invalid_input(where(i) + "face " + std::to_string(p.face) + " is out of range (" +
+                            mesh.name + " has " + std::to_string(nf) + " faces, 0.." +
+                            std::to_string(nf - 1) + ")");
+      const double lo = *std::min_element(p.bary.begin(), p.bary.end());
+      if (std::abs(p.bary[0] + p.bary[1] + p.bary[2] - 1.0) > 1e-6 || lo < 1e-6)
+        throw_invalid_input(where(i) +
+                            "barycentrics must be > 0 and sum to 1 (a point inside "
+                            "face " +
+                            std::to_string(p.face) +
+                            "; pin a vertex for a point on "
+                            "its boundary)");
+      if (const auto [it, fresh] = by_face.emplace(p.face, i); !fresh)
+        throw_invalid_input(where(i) + "face " + std::to_string(p.face) +
+                            " already has a pin on line " + std::to_string(pins[it->second].line) +
+                            "; pin one point per face (or give a vertex)");
+    }
+    for (std::size_t j = 0; j < i; ++j)
+      if ((pins[i].target - pins[j].target).norm() < 1e-6)
+        throw_invalid_input(where(i) + "the same target as line " + std::to_string(pins[j].line) +
+                            "; pins need distinct target points");
+  }
+  std::vector<FeaturePoint> points;
+  for (const PinPoint& p : pins) points.push_back(p.point);
+  vertices = make_feature_vertices(mesh, points);
+  targets.clear();
+  for (const PinPoint& p : pins) targets.push_back(p.target);
 }
 
 std::vector<Index> make_feature_vertices(Mesh& mesh, std::span<const FeaturePoint> features) {
@@ -199,189 +250,6 @@ std::vector<Index> make_feature_vertices(Mesh& mesh, std::span<const FeaturePoin
                           "; each feature needs its own vertex");
   }
   return out;
-}
-
-ConstrainResult constrain_sphere_map(const Mesh& mesh, std::vector<Vec3>& s,
-                                     std::span<const Index> vertices, std::span<const Vec3> targets,
-                                     const ConstrainOptions& options, const Progress& progress) {
-  Stopwatch clock;
-  const Index nv = mesh.n_vertices();
-  const size_t k = vertices.size();
-  if (static_cast<Index>(s.size()) != nv)
-    throw_invalid_input(mesh.name + ": " + std::to_string(s.size()) + " sphere points for " +
-                        std::to_string(nv) + " vertices");
-  if (targets.size() != k)
-    throw_invalid_input(mesh.name + ": " + std::to_string(k) + " pinned vertices but " +
-                        std::to_string(targets.size()) + " targets");
-  if (!(options.warp_radius > 0.0 && options.warp_radius <= kPi / 2) ||
-      !(options.max_step > 0.0 && options.max_step <= 0.5) ||
-      !(options.min_step > 0.0 && options.min_step < 0.1))
-    throw_invalid_input(
-        "constrain: warp_radius must be in (0, π/2], max_step in (0, 0.5], "
-        "min_step in (0, 0.1)");
-  std::vector<std::uint8_t> fixed(nv, 0);
-  std::vector<Vec3> goal(k), start(k);
-  for (size_t i = 0; i < k; ++i) {
-    const Index v = vertices[i];
-    if (v < 0 || v >= nv)
-      throw_invalid_input(mesh.name + ": feature " + std::to_string(i) + ": vertex " +
-                          std::to_string(v) + " is out of range (the mesh has " +
-                          std::to_string(nv) + " vertices)");
-    if (fixed[v])
-      throw_invalid_input(mesh.name + ": feature " + std::to_string(i) + ": vertex " +
-                          std::to_string(v) +
-                          " is pinned twice; each feature needs its own vertex");
-    fixed[v] = 1;
-    if (!targets[i].allFinite() || targets[i].norm() < 1e-12)
-      throw_invalid_input(mesh.name + ": feature " + std::to_string(i) + ": bad target point");
-    goal[i] = targets[i].normalized();
-    start[i] = s[v];
-  }
-  for (size_t i = 0; i < k; ++i)
-    for (size_t j = i + 1; j < k; ++j)
-      if (angle_between(goal[i], goal[j]) < 1e-6)
-        throw_invalid_input(mesh.name + ": features " + std::to_string(i) + " and " +
-                            std::to_string(j) + " have the same target; targets must differ");
-  const Index flipped0 = count_flipped(mesh, s);
-  if (flipped0 > 0)
-    throw_invalid_input(mesh.name + ": the sphere map is not an embedding (" +
-                        std::to_string(flipped0) + " flipped triangles) before constraining");
-
-  ConstrainResult result;
-  result.stretch_efficiency_before = measure_stretch(mesh, s, options.stretch).stretch_efficiency;
-  for (size_t i = 0; i < k; ++i)
-    result.max_distance = std::max(result.max_distance, angle_between(start[i], goal[i]));
-  // Antipodal targets have no unique great circle; go a quarter of the way around first.
-  for (size_t i = 0; i < k; ++i)
-    if (angle_between(start[i], goal[i]) > kPi - 1e-3)
-      throw_invalid_input(mesh.name + ": feature " + std::to_string(i) +
-                          ": the target is antipodal to the feature's image; align the maps first");
-
-  SphereOptimizeOptions relax;
-  relax.stretch = options.stretch;
-  relax.fixed_vertices = fixed;
-  std::vector<std::vector<Index>> rings(k);
-  {
-    std::map<Index, size_t> feature_of;
-    for (size_t i = 0; i < k; ++i) feature_of[vertices[i]] = i;
-    for (const Face& f : mesh.faces)
-      for (int c = 0; c < 3; ++c)
-        if (const auto it = feature_of.find(f[c]); it != feature_of.end()) {
-          rings[it->second].push_back(f[(c + 1) % 3]);
-          rings[it->second].push_back(f[(c + 2) % 3]);
-        }
-  }
-  double t = 0.0, dt = 0.25, rescued_at = -1.0;
-  std::vector<Vec3> trial(nv);
-  report_progress(progress, "constrain", 0.0);
-  while (t < 1.0 && k > 0) {
-    const double t_next = std::min(1.0, t + dt);
-    // Bump radii: out to the nearest other feature (where the bump vanishes, so each feature
-    // moves exactly as told), but at least a few of its rings wide so that its neighbours
-    // follow it; overlapping bumps are made to interpolate by solving K c = ω.
-    std::vector<double> radius(k, options.warp_radius);
-    std::vector<Vec3> cur(k), next(k), omega(k);
-    for (size_t i = 0; i < k; ++i) cur[i] = s[vertices[i]];
-    for (size_t i = 0; i < k; ++i) {
-      double nearest = kPi;
-      for (size_t j = 0; j < k; ++j)
-        if (i != j) nearest = std::min(nearest, angle_between(cur[i], cur[j]));
-      double ring = 0.0;
-      for (Index u : rings[i]) ring = std::max(ring, angle_between(cur[i], s[u]));
-      radius[i] = std::min(options.warp_radius, std::max(nearest, 3.0 * ring));
-    }
-    bool too_long = false;
-    for (size_t i = 0; i < k; ++i) {
-      next[i] = slerp(start[i], goal[i], t_next);
-      const double angle = angle_between(cur[i], next[i]);
-      if (angle > options.max_step * radius[i]) too_long = true;
-      const Vec3 axis = cur[i].cross(next[i]);
-      omega[i] = axis.norm() > 0.0 ? Vec3(axis.normalized() * angle) : Vec3::Zero();
-    }
-    Eigen::MatrixXd K(k, k);
-    Eigen::MatrixXd W(k, 3);
-    for (size_t i = 0; i < k; ++i) {
-      W.row(i) = omega[i].transpose();
-      for (size_t j = 0; j < k; ++j) K(i, j) = bump(angle_between(cur[i], cur[j]) / radius[j]);
-    }
-    const Eigen::MatrixXd C = K.partialPivLu().solve(W);
-    for (size_t i = 0; i < k; ++i) omega[i] = C.row(i).transpose();
-    if (!C.allFinite()) too_long = true;
-    size_t worst = 0;
-    bool ok = !too_long;
-    if (ok) {
-      for (Index v = 0; v < nv; ++v) {
-        Vec3 w = Vec3::Zero();
-        bool moved = false;
-        for (size_t i = 0; i < k; ++i) {
-          const double b = bump(angle_between(s[v], cur[i]) / radius[i]);
-          if (b > 0.0) w += b * omega[i], moved = true;
-        }
-        trial[v] = moved ? rotate(s[v], w).normalized() : s[v];
-        // Only what the warp touched is relaxed after the step (the rest did not change).
-        relax.fixed_vertices[v] = moved && !fixed[v] ? 0 : 1;
-      }
-      for (size_t i = 0; i < k; ++i) trial[vertices[i]] = next[i];
-      for (const Face& f : mesh.faces)
-        if (!is_positive_spherical_triangle(trial[f[0]], trial[f[1]], trial[f[2]])) {
-          ok = false;
-          // Blame the feature nearest to the folding triangle.
-          double best = 1e300;
-          for (size_t i = 0; i < k; ++i) {
-            const double d = angle_between(trial[f[0]], next[i]);
-            if (d < best) best = d, worst = i;
-          }
-          break;
-        }
-    }
-    if (!ok) {
-      ++result.rejected_steps;
-      dt *= 0.5;
-      if (dt < 1e-2 && rescued_at != t) {
-        // Short steps mean the neighbourhood ahead of a feature is crowded: relax the whole
-        // map (features pinned) more thoroughly once at this t, then retry with a longer step.
-        rescued_at = t;
-        relax.fixed_vertices = fixed;
-        relax.convergence_threshold = options.final_threshold;
-        relax.max_visits_per_vertex = 2.0;
-        result.vertex_visits += optimize_sphere_map(mesh, s, relax).vertex_visits;
-        dt = 0.05;
-        continue;
-      }
-      if (dt < options.min_step) {
-        const double left = angle_between(s[vertices[worst]], goal[worst]);
-        throw_invalid_input(mesh.name + ": feature " + std::to_string(worst) + " (vertex " +
-                            std::to_string(vertices[worst]) +
-                            ") cannot reach its target without folding the map (stuck " +
-                            std::to_string(left) +
-                            " rad away); check that the features correspond and are in the "
-                            "same order in every file");
-      }
-      continue;
-    }
-    s.swap(trial);
-    t = t_next;
-    ++result.steps;
-    relax.convergence_threshold = options.step_threshold;
-    relax.max_visits_per_vertex = options.step_visits_per_vertex;
-    result.vertex_visits += optimize_sphere_map(mesh, s, relax).vertex_visits;
-    dt = std::min(0.5, dt * 1.5);
-    report_progress(progress, "constrain", 0.9 * t);
-  }
-  for (size_t i = 0; i < k; ++i) s[vertices[i]] = goal[i];
-  relax.fixed_vertices = fixed;
-  relax.newton_iterations = options.final_newton_iterations;
-  relax.convergence_threshold = options.final_threshold;
-  relax.max_visits_per_vertex = options.final_visits_per_vertex;
-  result.vertex_visits += optimize_sphere_map(mesh, s, relax).vertex_visits;
-  report_progress(progress, "constrain", 1.0);
-  for (size_t i = 0; i < k; ++i)
-    result.max_error = std::max(result.max_error, (s[vertices[i]] - goal[i]).norm());
-  const StretchResult st = measure_stretch(mesh, s, options.stretch);
-  result.flipped_triangles = st.flipped_triangles;
-  result.stretch_efficiency = st.stretch_efficiency;
-  result.seconds = clock.seconds();
-  return result;
 }
 
 }  // namespace globe

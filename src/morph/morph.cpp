@@ -177,21 +177,20 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
   }
   result.seconds_align = clock.seconds();
 
-  // 3. Features onto common points: the normalized mean of the aligned images.
+  // 3. Features onto common points (choose_feature_targets), each map turned to meet them.
   clock.reset();
   if (constrained) {
     result.aligned_sphere_points = result.sphere_points;
     const size_t nfeat = feature_vertices[0].size();
-    result.feature_targets.resize(nfeat);
-    for (size_t i = 0; i < nfeat; ++i) {
-      Vec3 sum = Vec3::Zero();
-      for (int m = 0; m < k; ++m) sum += result.sphere_points[m][feature_vertices[m][i]];
-      if (sum.norm() < 1e-6)
-        throw_invalid_input("morph: feature " + std::to_string(i) +
-                            " lands on opposite sides of the sphere in the models; check the "
-                            "feature files' order");
-      result.feature_targets[i] = sum.normalized();
-    }
+    // Common targets with each model's map turned freely (choose_feature_targets).
+    std::vector<std::vector<Vec3>> images(k, std::vector<Vec3>(nfeat));
+    for (int m = 0; m < k; ++m)
+      for (size_t i = 0; i < nfeat; ++i)
+        images[m][i] = result.sphere_points[m][feature_vertices[m][i]];
+    const FeatureTargets chosen = choose_feature_targets(images);
+    result.feature_targets = chosen.targets;
+    for (int m = 0; m < k; ++m)
+      for (Vec3& q : result.sphere_points[m]) q = (chosen.rotations[m] * q).normalized();
     for (int m = 0; m < k; ++m) {
       auto& rep = result.models[m];
       rep.constrain = constrain_sphere_map(

@@ -69,6 +69,10 @@ double comparable_cost(double c) {
   return std::ldexp(std::nearbyint(std::ldexp(m, 16)), exponent - 16);
 }
 
+// Added to the cost of removing a protected vertex: larger than any quadric-plus-shape cost
+// (coordinates are scaled to a unit diagonal, the shape term is at most 1e6).
+constexpr double kProtectedPenalty = 1e12;
+
 struct HeapEntry {
   double cost;
   Index vertex;
@@ -339,6 +343,12 @@ class Simplifier {
       if (ff.len_old > 0.0 && ff.n_old.dot(n_new) < cos_limit * ff.len_old * len_new) return false;
     }
     double penalty = 0.0;
+    if (!options_.protected_vertices.empty() && options_.protected_vertices[u]) {
+      // Protected vertices go last: only in the topology-only pass, after every other vertex
+      // (the penalty is beyond any scale-free quadric-plus-shape cost).
+      if (mode_ != Mode::Topology) return false;
+      penalty += kProtectedPenalty;
+    }
     if (alive_vertices_ == 5 && options_.target_vertices == 4) {
       // The last collapse must leave a proper (positively oriented) tetrahedron.
       if (final_volume(u, v, e) <= 1e-9) {
@@ -511,6 +521,10 @@ void check_options(const ProgressiveMeshOptions& o, const Mesh& mesh) {
   check_size(mesh.normals.size(), "normals");
   check_size(mesh.colors.size(), "colors");
   check_size(mesh.texcoords.size(), "texcoords");
+  if (!o.protected_vertices.empty() && o.protected_vertices.size() != mesh.positions.size())
+    throw_invalid_input(mesh.name + ": protected_vertices has " +
+                        std::to_string(o.protected_vertices.size()) + " entries for " +
+                        std::to_string(mesh.positions.size()) + " vertices");
   if (!mesh.hole_faces.empty() && mesh.hole_faces.size() != mesh.faces.size())
     throw_invalid_input(mesh.name + ": hole_faces has " + std::to_string(mesh.hole_faces.size()) +
                         " entries for " + std::to_string(mesh.faces.size()) + " faces");

@@ -119,12 +119,12 @@ TEST(MorphPipeline, RejectsBadInputWithOneLine) {
 }
 
 TEST(Constrain, FoldingConstraintsNameTheFeature) {
-  // Two neighbouring vertices asked to swap places cannot get there without a fold.
+  // The corners of a face pinned to a clockwise triangle: no embedding has that face positive.
   const Mesh m = test::bumpy_shape(2);
   std::vector<Vec3> s = test::radial_map(m);
   const Face f = m.faces[0];
-  const std::vector<Index> v = {f[0], f[1]};
-  const std::vector<Vec3> t = {s[f[1]], s[f[0]]};
+  const std::vector<Index> v = {f[0], f[1], f[2]};
+  const std::vector<Vec3> t = {s[f[0]], s[f[2]], s[f[1]]};
   const std::string e = error_of([&] { constrain_sphere_map(m, s, v, t); });
   EXPECT_NE(e.find("cannot reach its target without folding"), std::string::npos) << e;
   EXPECT_NE(e.find("feature "), std::string::npos) << e;

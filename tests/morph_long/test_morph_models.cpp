@@ -69,9 +69,7 @@ TEST(MorphModels, HorseCamelAlignment) {
   RecordProperty("best_random_residual", std::to_string(best_random));
 }
 
-// Known failure (docs/morph.md): the horse's front-right hoof (feature 1) must travel ~1 rad and
-// the homotopy stops 1.05 rad short after ~10 minutes. Enable once the homotopy handles it.
-TEST(MorphModels, DISABLED_HorseCamelFeatures) {
+TEST(MorphModels, HorseCamelFeatures) {
   GLOBE_REQUIRE_SHARED_MODELS();
   const auto models = test::shared_models_dir();
   const auto features = test::data_dir() / "features";

@@ -91,6 +91,12 @@ struct ProgressiveMeshOptions {
   /// When the strict pass runs out of legal collapses: a relaxed pass that only refuses normal
   /// turns above this many degrees and (near) zero-area faces, then a topology-only pass.
   double relaxed_max_normal_change_deg = 150.0;
+  /// #V flags (or empty = none): vertices that survive simplification as long as the topology
+  /// allows. A flagged vertex is never the one a collapse removes until only the topology-only
+  /// pass is left, and then only after every unflagged vertex that can still go, so the flagged
+  /// vertices are in every level down to about their own count (the base tetrahedron keeps 4 of
+  /// them). Feature constraints (morph/features.h) move them at a coarse level.
+  std::vector<std::uint8_t> protected_vertices = {};
 };
 
 struct ProgressiveMeshResult {
