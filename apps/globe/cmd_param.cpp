@@ -1,5 +1,5 @@
 // `globe param MESH -o PREFIX [--effort N] [--reproducible] [--integration exact|paper]
-// [--threads N] [--seed N] [--json] [--quiet]`: spherical parametrization (paper §3,
+// [--threads N] [--seed N] [--pin FILE] [--json] [--quiet]`: spherical parametrization (paper §3,
 // sphere/parametrize.h). Writes PREFIX.sphere.obj (the input's faces in input order, every vertex
 // replaced by its unit-sphere point) and PREFIX.ply (the input mesh with per-vertex float
 // properties sx sy sz; for an input with holes the closed mesh: input vertices and faces, then the
@@ -29,6 +29,7 @@ struct ParamArgs {
   std::uint64_t seed = 1;
   std::string method = "newton";
   std::string integration = "exact";
+  std::string pin;
   PipelineFlags pipeline;
   CommonFlags common;
 };
@@ -75,6 +76,8 @@ void run_param(const ParamArgs& a) {
   o.param.threads = a.threads;
   o.param.seed = a.seed;
   o.param.stretch.hole_face_weight = a.pipeline.hole_weight;
+  o.pin_file = a.pin;
+  o.pin.threads = a.threads;
   if (a.method == "paper")
     o.param.method = VertexOptimizer::PaperLineSearch;
   else if (a.method != "newton")
@@ -100,6 +103,9 @@ void run_param(const ParamArgs& a) {
     std::printf("%s: %d vertices, %d faces\n", a.input.c_str(), r.vertices, r.faces);
     std::printf("  stretch efficiency %.4f (rms stretch %.4f, worst L-inf %.3f)\n",
                 p.stretch_efficiency, p.rms_stretch, p.linf_stretch);
+    if (!a.pin.empty())
+      std::printf("  %zu pins on their targets (max error %.2g), efficiency %.4f unpinned\n",
+                  r.pinned_vertices.size(), r.pinned.max_error, r.stretch_efficiency_free);
     std::printf("  embedding: %d flipped triangles, min spherical area %.3g, area/4pi %.9f\n",
                 p.flipped_triangles, p.min_spherical_area, p.spherical_area / kFourPi);
     std::printf("  seconds: pm %.2f, param %.2f, total %.2f (%d thread%s)\n", p.seconds_pm,
@@ -133,6 +139,9 @@ void register_param_command(CLI::App& app) {
   sub->add_option("--integration", args->integration,
                   "Stretch integral: exact (default; the gnomonic map's, in closed form) or paper "
                   "(§3.4's planar pieces, which overestimate stretch slightly)");
+  sub->add_option("--pin", args->pin,
+                  "Pin file: lines \"v VERTEX x y z\" put input vertex VERTEX exactly on the "
+                  "sphere point (x, y, z) (docs/morph.md)");
   add_pipeline_flags(sub, args->pipeline);
   add_common_flags(sub, args->common);
   sub->callback([args] { run_param(*args); });

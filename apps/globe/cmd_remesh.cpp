@@ -26,6 +26,7 @@ struct RemeshArgs {
   std::string map = "optimized";
   std::string param;
   std::string save_param;
+  std::string pin;
   bool modulate_metric = false;
   int effort = 2;
   bool reproducible = false;
@@ -59,6 +60,7 @@ void run_remesh(const RemeshArgs& a) {
   j.param.stretch.hole_face_weight = a.pipeline.hole_weight;
   j.param_file = a.param;
   j.save_param = a.save_param;
+  j.pin_file = a.pin;
   j.output_dir = a.output;
   const RemeshJobResult r = remesh_job(a.input, j, make_progress_printer(a.common.quiet));
   // remesh.png, sphere.png, remesh.glb (the render stage builds on remesh, not the other way).
@@ -109,6 +111,9 @@ void register_remesh_command(CLI::App& app) {
   sub->add_option("--save-param", args->save_param,
                   "Also write the parametrization made here to PREFIX.ply (as `globe param` does; "
                   "reuse it with --param)");
+  sub->add_option("--pin", args->pin,
+                  "Pin file: lines \"v VERTEX x y z\" put input vertex VERTEX exactly on the "
+                  "sphere point (x, y, z) in the parametrization made here (docs/morph.md)");
   sub->add_flag("--modulate-metric", args->modulate_metric,
                 "Beyond the paper: parametrize minimizing the stretch of D->M (the sphere metric "
                 "modulated by the domain map) instead of S->M; ignored with --param");

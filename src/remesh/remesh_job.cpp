@@ -56,6 +56,15 @@ nlohmann::json RemeshJobResult::report() const {
                         {"starts", o.orient.starts},
                         {"start", ot.start}};
   }
+  if (pinned.seconds > 0.0)
+    j["pin"] = {{"max_error", pinned.max_error},
+                {"stretch_efficiency_free", stretch_efficiency_free},
+                {"stretch_ratio", stretch_efficiency_free > 0.0
+                                      ? stretch_efficiency_sm_param / stretch_efficiency_free
+                                      : 0.0},
+                {"coarse_vertices", pinned.coarse_vertices},
+                {"homotopy_steps", pinned.steps},
+                {"seconds", pinned.seconds}};
   j["split"] = cell_split_name(o.split);
   if (o.metrics) {
     auto num = [](double v) {
@@ -113,6 +122,10 @@ RemeshJobResult run(const Mesh& raw, std::string_view input_name, const RemeshJo
     });
   };
   std::vector<Vec3> sphere;
+  if (!options.param_file.empty() && !options.pin_file.empty())
+    throw_invalid_input(std::string(input_name) + ": --pin " + options.pin_file +
+                        " constrains the parametrization made here; drop --param " +
+                        options.param_file + " (or pin when making it: globe param --pin)");
   if (!options.param_file.empty()) {
     const std::filesystem::path ply = param_file_path(options.param_file);
     start_early(nullptr);  // the mesh is known only after reading the PLY
@@ -128,10 +141,18 @@ RemeshJobResult run(const Mesh& raw, std::string_view input_name, const RemeshJo
   } else {
     out.mesh = pin.mesh;
     start_early(o.metrics ? &out.mesh : nullptr);
-    const SphereParamResult pr =
+    SphereParamResult pr =
         parametrize_sphere(out.mesh, remesh_param_options(o, options.param), progress);
+    if (!options.pin_file.empty()) {
+      out.stretch_efficiency_free = pr.stretch_efficiency;
+      ConstrainOptions co = options.pin;
+      co.stretch = options.param.stretch;
+      std::vector<Index> pinned;
+      std::vector<Vec3> targets;
+      out.pinned = pin_sphere_map(pin, options.pin_file, co, pr, pinned, targets, progress);
+    }
     sphere = pr.sphere_points;
-    out.seconds_param = pr.seconds_total;
+    out.seconds_param = pr.seconds_total + out.pinned.seconds;
     out.stretch_efficiency_sm_param = pr.stretch_efficiency;
     if (!options.save_param.empty()) write_closed_param_file(options.save_param, pin, sphere);
   }

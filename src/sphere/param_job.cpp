@@ -1,5 +1,6 @@
 #include "globe/sphere/param_job.h"
 
+#include "globe/core/error.h"
 #include "globe/core/timer.h"
 #include "globe/mesh/io.h"
 #include "globe/sphere/param_file.h"
@@ -50,6 +51,25 @@ nlohmann::json ParamJobResult::report() const {
   j["seconds_param"] = r.seconds_param;
   j["seconds_total"] = seconds_total;
   j["threads"] = r.threads;
+  if (!options.pin_file.empty()) {
+    nlohmann::json pins = nlohmann::json::array();
+    for (size_t i = 0; i < pinned_vertices.size(); ++i)
+      pins.push_back({{"vertex", pinned_vertices[i]},
+                      {"target", {pin_targets[i].x(), pin_targets[i].y(), pin_targets[i].z()}}});
+    j["pin"] = {
+        {"file", options.pin_file},
+        {"pins", pins},
+        {"max_error", pinned.max_error},
+        {"stretch_efficiency_free", stretch_efficiency_free},
+        {"stretch_ratio",
+         stretch_efficiency_free > 0.0 ? result.stretch_efficiency / stretch_efficiency_free : 0.0},
+        {"coarse_vertices", pinned.coarse_vertices},
+        {"homotopy_steps", pinned.steps},
+        {"max_distance", pinned.max_distance},
+        {"seconds_pm", pinned.seconds_pm},
+        {"seconds_coarse", pinned.seconds_coarse},
+        {"seconds", pinned.seconds}};
+  }
   j["outputs"] = outputs;
   j.update(holes);
   j["notes"] = notes;
@@ -69,6 +89,13 @@ ParamJobResult run(const Mesh& raw, const PreparedInput& in, std::string_view in
   out.holes = in.hole_report();
   out.notes = in.notes;
   out.result = parametrize_sphere(in.mesh, options.param, progress);
+  if (!options.pin_file.empty()) {
+    out.stretch_efficiency_free = out.result.stretch_efficiency;
+    ConstrainOptions pin = options.pin;
+    pin.stretch = options.param.stretch;  // the hole weight of the parametrization
+    out.pinned = pin_sphere_map(in, options.pin_file, pin, out.result, out.pinned_vertices,
+                                out.pin_targets, progress);
+  }
   if (!options.output_prefix.empty())
     out.outputs =
         write_parametrization_files(options.output_prefix, raw, in, out.result.sphere_points);
@@ -77,6 +104,49 @@ ParamJobResult run(const Mesh& raw, const PreparedInput& in, std::string_view in
 }
 
 }  // namespace
+
+ConstrainResult pin_sphere_map(const PreparedInput& in, const std::string& pin_file,
+                               const ConstrainOptions& options, SphereParamResult& result,
+                               std::vector<Index>& vertices, std::vector<Vec3>& targets,
+                               const Progress& progress) {
+  const std::vector<PinPoint> pins = read_pin_file(pin_file);
+  // Pin indices are the raw input's; validation may have renumbered (prepared.vertex_map).
+  const std::vector<Index>& map = in.prepared.vertex_map;
+  std::vector<Index> to_mesh(static_cast<std::size_t>(in.input_vertices), -1);
+  for (std::size_t v = 0; v < map.size(); ++v)
+    if (map[v] >= 0 && map[v] < in.input_vertices) to_mesh[map[v]] = static_cast<Index>(v);
+  if (map.empty())
+    for (Index v = 0; v < in.input_vertices && v < in.mesh.n_vertices(); ++v) to_mesh[v] = v;
+  std::vector<PinPoint> local = pins;
+  for (PinPoint& p : local) {
+    const std::string where = pin_file + ":" + std::to_string(p.line) + ": ";
+    if (p.point.vertex < 0)
+      throw_invalid_input(where +
+                          "a face pin; globe param and globe remesh pin vertices (give the "
+                          "nearest vertex); face points are for globe morph's feature files");
+    if (p.point.vertex >= in.input_vertices)
+      throw_invalid_input(where + "vertex " + std::to_string(p.point.vertex) +
+                          " is out of range (the input has " + std::to_string(in.input_vertices) +
+                          " vertices, 0.." + std::to_string(in.input_vertices - 1) + ")");
+    const Index m = to_mesh[p.point.vertex];
+    if (m < 0)
+      throw_invalid_input(where + "vertex " + std::to_string(p.point.vertex) +
+                          " is not used by any face (validation dropped it); pin another vertex");
+    p.point.vertex = m;
+  }
+  Mesh mesh = in.mesh;
+  resolve_pins(mesh, pin_file, local, vertices, targets);
+  const ConstrainResult c =
+      constrain_sphere_map(in.mesh, result.sphere_points, vertices, targets, options, progress);
+  const StretchResult st = measure_stretch(in.mesh, result.sphere_points, options.stretch);
+  result.stretch_efficiency = st.stretch_efficiency;
+  result.rms_stretch = st.rms_stretch;
+  result.linf_stretch = st.linf_stretch;
+  result.flipped_triangles = st.flipped_triangles;
+  result.min_spherical_area = st.min_spherical_area;
+  result.spherical_area = st.spherical_area;
+  return c;
+}
 
 ParamJobResult param_job(const Mesh& raw, const PreparedInput& in, std::string_view input_name,
                          const ParamJobOptions& options, const Progress& progress) {

@@ -37,6 +37,10 @@ struct RemeshJobOptions {
   std::string save_param = {};
   /// Non-empty: write the geometry-image folder there (write_remesh_files) and its report.json.
   std::string output_dir = {};
+  /// Non-empty (and param_file empty): a pin file; the parametrization made here puts each
+  /// listed vertex exactly on its sphere point (pin_sphere_map, sphere/param_job.h), with `pin`.
+  std::string pin_file = {};
+  ConstrainOptions pin = {};
 };
 
 struct RemeshJobResult {
@@ -49,6 +53,9 @@ struct RemeshJobResult {
   /// S → M efficiency from the parametrization made here (used in the report when the remesh
   /// did not measure it); 0 with param_file.
   double stretch_efficiency_sm_param = 0.0;
+  /// With pin_file: the constraint's statistics and the unconstrained map's S → M efficiency.
+  ConstrainResult pinned = {};
+  double stretch_efficiency_free = 0.0;
   Index remesh_boundary_loops = 0;  ///< boundary loops of the remesh (0 for a closed input)
   std::string output_dir;           ///< where the folder was written (empty: not written)
   std::vector<std::string> notes;   ///< preparation notes, then the job's

@@ -12,8 +12,8 @@
 
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
-#include "globe/morph/features.h"
 #include "globe/pm/progressive_mesh.h"
+#include "globe/sphere/constrain.h"
 #include "globe/sphere/optimize.h"
 #include "globe/sphere/parametrize.h"
 

@@ -1,5 +1,5 @@
 // Feature points and pin files (the constraint itself: constrain.cpp).
-#include "globe/morph/features.h"
+#include "globe/sphere/constrain.h"
 
 #include <algorithm>
 #include <cmath>
