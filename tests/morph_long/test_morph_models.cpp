@@ -69,20 +69,20 @@ TEST(MorphModels, HorseCamelAlignment) {
   RecordProperty("best_random_residual", std::to_string(best_random));
 }
 
-TEST(MorphModels, HorseCamelFeatures) {
-  GLOBE_REQUIRE_SHARED_MODELS();
+// Features through the pipeline: every feature on its common target to 1e-9, no folded
+// triangle (signed determinants computed here), stretch efficiency ≥ 0.8 × the unconstrained.
+void check_features(const std::string& first, const std::string& second) {
   const auto models = test::shared_models_dir();
   const auto features = test::data_dir() / "features";
-  std::vector<Mesh> meshes = {load_pipeline_input(models / "horse.obj"),
-                              load_pipeline_input(models / "camel.obj")};
+  std::vector<Mesh> meshes = {load_pipeline_input(models / (first + ".obj")),
+                              load_pipeline_input(models / (second + ".obj"))};
   MorphOptions o;
   o.n = 16;
   o.frames = 0;
   o.param.effort = 0;
-  o.features = {read_feature_file(features / "horse.txt"),
-                read_feature_file(features / "camel.txt")};
+  o.features = {read_feature_file(features / (first + ".txt")),
+                read_feature_file(features / (second + ".txt"))};
   const MorphResult r = morph_models(meshes, o);
-  // Features.
   for (int m = 0; m < 2; ++m) {
     const auto& s = r.sphere_points[m];
     for (size_t i = 0; i < o.features[m].size(); ++i)
@@ -93,8 +93,20 @@ TEST(MorphModels, HorseCamelFeatures) {
     EXPECT_EQ(folded, 0);
     const double ratio = r.models[m].stretch_efficiency / r.models[m].stretch_efficiency_free;
     EXPECT_GE(ratio, 0.8) << r.models[m].name;
-    RecordProperty("stretch_ratio_" + std::to_string(m), std::to_string(ratio));
+    ::testing::Test::RecordProperty("stretch_ratio_" + std::to_string(m), std::to_string(ratio));
+    ::testing::Test::RecordProperty("seconds_constrain_" + std::to_string(m),
+                                    std::to_string(r.models[m].constrain.seconds));
   }
+}
+
+TEST(MorphModels, HorseCamelFeatures) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  check_features("horse", "camel");
+}
+
+TEST(MorphModels, CowHorseFeatures) {
+  GLOBE_REQUIRE_SHARED_MODELS();
+  check_features("cow", "horse");
 }
 
 }  // namespace
