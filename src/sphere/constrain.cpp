@@ -529,15 +529,19 @@ ConstrainResult constrain_sphere_map(const Mesh& mesh, std::vector<Vec3>& s,
       }
     }
     if (ref.n_vertices() >= next_level && ref.n_vertices() < nv) {
+      const Stopwatch level_clock;
       relax_level(options.level_newton_iterations, options.level_tolerance,
                   options.level_visits_per_vertex, options.step_threshold);
+      result.seconds_levels += level_clock.seconds();
       next_level *= options.growth;
       report_progress(progress, "constrain",
                       static_cast<double>(ref.n_vertices()) / static_cast<double>(nv));
     }
   }
+  const Stopwatch final_clock;
   relax_level(options.final_newton_iterations, options.final_tolerance,
               options.final_visits_per_vertex, options.final_threshold);
+  result.seconds_final = final_clock.seconds();
   report_progress(progress, "constrain", 1.0);
 
   for (Index v = 0; v < nv; ++v) s[pm.vertex_to_input[v]] = sph[v];

@@ -68,6 +68,8 @@ nlohmann::json ParamJobResult::report() const {
         {"max_distance", pinned.max_distance},
         {"seconds_pm", pinned.seconds_pm},
         {"seconds_coarse", pinned.seconds_coarse},
+        {"seconds_levels", pinned.seconds_levels},
+        {"seconds_final", pinned.seconds_final},
         {"seconds", pinned.seconds}};
   }
   j["outputs"] = outputs;

@@ -119,7 +119,9 @@ struct ConstrainResult {
   double stretch_efficiency = 0.0;         ///< S → M after
   double seconds_pm = 0.0;                 ///< progressive mesh with the features protected
   double seconds_coarse = 0.0;             ///< coarse parametrization and homotopy
-  double seconds = 0.0;                    ///< total
+  double seconds_levels = 0.0;             ///< the pinned refinement's intermediate relaxations
+  double seconds_final = 0.0;  ///< its final relaxation (the rest: vsplits and placement)
+  double seconds = 0.0;        ///< total
 };
 
 /// Common sphere points for corresponding features of several models. Each model's map may be
