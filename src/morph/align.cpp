@@ -3,6 +3,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -12,10 +14,7 @@
 
 namespace globe {
 
-SphereMapSurface::SphereMapSurface(const Mesh& mesh, std::span<const Vec3> sphere_points) {
-  if (static_cast<Index>(sphere_points.size()) != mesh.n_vertices())
-    throw_invalid_input(mesh.name + ": " + std::to_string(sphere_points.size()) +
-                        " sphere points for " + std::to_string(mesh.n_vertices()) + " vertices");
+SurfaceNormalization surface_normalization(const Mesh& mesh) {
   double area = 0.0;
   Vec3 c = Vec3::Zero();
   for (const Face& f : mesh.faces) {
@@ -32,9 +31,21 @@ SphereMapSurface::SphereMapSurface(const Mesh& mesh, std::span<const Vec3> spher
     const double a = 0.5 * (q - p).cross(r - p).norm();
     m2 += a * ((p + q + r) / 3.0 - c).squaredNorm();
   }
+  SurfaceNormalization n;
+  n.centroid = c;
+  n.scale = std::sqrt(m2 / area);
+  if (!(n.scale > 0.0)) n.scale = 1.0;
+  return n;
+}
+
+SphereMapSurface::SphereMapSurface(const Mesh& mesh, std::span<const Vec3> sphere_points) {
+  if (static_cast<Index>(sphere_points.size()) != mesh.n_vertices())
+    throw_invalid_input(mesh.name + ": " + std::to_string(sphere_points.size()) +
+                        " sphere points for " + std::to_string(mesh.n_vertices()) + " vertices");
+  const SurfaceNormalization norm = surface_normalization(mesh);
+  const Vec3 c = norm.centroid;
   centroid_ = c;
-  scale_ = std::sqrt(m2 / area);
-  if (!(scale_ > 0.0)) scale_ = 1.0;
+  scale_ = norm.scale;
   positions_.reserve(mesh.positions.size());
   for (const Vec3& p : mesh.positions) positions_.push_back((p - c) / scale_);
   sphere_.assign(sphere_points.begin(), sphere_points.end());
@@ -86,12 +97,29 @@ std::vector<Vec3> fibonacci_sphere(int count) {
 
 namespace {
 
-// Per-sample residual vectors a(s_i) − b(R s_i), laid out 3 per sample.
+// The proper rotation Q minimizing Σ |a_i − Q b_i|² (Kabsch): from the SVD of Σ a_i b_iᵀ, with
+// the smallest singular direction flipped when the best orthogonal map would be a reflection.
+Mat3 kabsch(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  Mat3 H = Mat3::Zero();
+  for (size_t i = 0; i < a.size(); ++i) H += a[i] * b[i].transpose();
+  const Eigen::JacobiSVD<Mat3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 D = Mat3::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) D(2, 2) = -1.0;
+  return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
+// Per-sample residual vectors a(s_i) − Q b(R s_i), laid out 3 per sample; Q is the best surface
+// rotation for this R (variable projection: the refinement then searches over R alone) or I.
 void residuals(const std::vector<Vec3>& a_values, const SphereMapSurface& b, const Mat3& R,
-               std::span<const Vec3> samples, Eigen::VectorXd& out) {
-  out.resize(3 * static_cast<Eigen::Index>(samples.size()));
+               std::span<const Vec3> samples, bool rotate, Eigen::VectorXd& out,
+               Mat3* Q_out = nullptr) {
+  std::vector<Vec3> b_values(samples.size());
   tbb::parallel_for(size_t{0}, samples.size(),
-                    [&](size_t i) { out.segment<3>(3 * i) = a_values[i] - b.at(R * samples[i]); });
+                    [&](size_t i) { b_values[i] = b.at(R * samples[i]); });
+  const Mat3 Q = rotate ? kabsch(a_values, b_values) : Mat3::Identity();
+  out.resize(3 * static_cast<Eigen::Index>(samples.size()));
+  for (size_t i = 0; i < samples.size(); ++i) out.segment<3>(3 * i) = a_values[i] - Q * b_values[i];
+  if (Q_out) *Q_out = Q;
 }
 
 Mat3 exp_so3(const Vec3& w) {
@@ -118,12 +146,22 @@ void check(const AlignOptions& o) {
 }  // namespace
 
 double alignment_residual(const SphereMapSurface& a, const SphereMapSurface& b, const Mat3& R,
-                          std::span<const Vec3> samples) {
+                          std::span<const Vec3> samples, const Mat3& Q) {
   std::vector<double> d(samples.size());
   tbb::parallel_for(size_t{0}, samples.size(), [&](size_t i) {
-    d[i] = (a.at(samples[i]) - b.at(R * samples[i])).squaredNorm();
+    d[i] = (a.at(samples[i]) - Q * b.at(R * samples[i])).squaredNorm();
   });
   return samples.empty() ? 0.0 : std::accumulate(d.begin(), d.end(), 0.0) / samples.size();
+}
+
+Mat3 best_surface_rotation(const SphereMapSurface& a, const SphereMapSurface& b, const Mat3& R,
+                           std::span<const Vec3> samples) {
+  std::vector<Vec3> av(samples.size()), bv(samples.size());
+  tbb::parallel_for(size_t{0}, samples.size(), [&](size_t i) {
+    av[i] = a.at(samples[i]);
+    bv[i] = b.at(R * samples[i]);
+  });
+  return kabsch(av, bv);
 }
 
 AlignResult refine_alignment(const SphereMapSurface& a, const SphereMapSurface& b,
@@ -137,10 +175,12 @@ AlignResult refine_alignment(const SphereMapSurface& a, const SphereMapSurface& 
 
   AlignResult result;
   Mat3 R = start.normalized().toRotationMatrix();
+  const bool rot = options.rotate_surfaces;
   Eigen::VectorXd r, rp, rm;
-  residuals(a_values, b, Mat3::Identity(), samples, r);
+  residuals(a_values, b, Mat3::Identity(), samples, rot, r);
   result.residual_identity = r.squaredNorm() / n;
-  residuals(a_values, b, R, samples, r);
+  Mat3 Q = Mat3::Identity();
+  residuals(a_values, b, R, samples, rot, r, &Q);
   double cost = r.squaredNorm();
   result.evaluations = 2;
   double lambda = 1e-3, h = 1e-3;
@@ -151,8 +191,8 @@ AlignResult refine_alignment(const SphereMapSurface& a, const SphereMapSurface& 
     for (int k = 0; k < 3; ++k) {
       Vec3 e = Vec3::Zero();
       e[k] = h;
-      residuals(a_values, b, exp_so3(e) * R, samples, rp);
-      residuals(a_values, b, exp_so3(-e) * R, samples, rm);
+      residuals(a_values, b, exp_so3(e) * R, samples, rot, rp);
+      residuals(a_values, b, exp_so3(-e) * R, samples, rot, rm);
       J.col(k) = (rp - rm) / (2.0 * h);
     }
     result.evaluations += 6;
@@ -165,13 +205,15 @@ AlignResult refine_alignment(const SphereMapSurface& a, const SphereMapSurface& 
       for (int k = 0; k < 3; ++k) A(k, k) += lambda * std::max(JtJ(k, k), 1e-12);
       step = -A.ldlt().solve(g);
       const Mat3 trial = exp_so3(step) * R;
-      residuals(a_values, b, trial, samples, rp);
+      Mat3 trial_Q;
+      residuals(a_values, b, trial, samples, rot, rp, &trial_Q);
       ++result.evaluations;
       const double trial_cost = rp.squaredNorm();
       if (trial_cost < cost) {
         // Converged: the step no longer lowers the residual measurably.
         if (cost - trial_cost < 1e-12 * cost) converged = true;
         R = trial;
+        Q = trial_Q;
         cost = trial_cost;
         r = rp;
         lambda = std::max(lambda / 3.0, 1e-9);
@@ -186,6 +228,7 @@ AlignResult refine_alignment(const SphereMapSurface& a, const SphereMapSurface& 
     if (converged || step.norm() < 1e-11 || cost < 1e-30 * n) break;
   }
   result.rotation = canonical(R);
+  result.surface_rotation = canonical(Q);
   result.residual = cost / n;
   result.residual_search = result.residual;
   result.seconds = clock.seconds();
@@ -207,9 +250,12 @@ AlignResult align_sphere_maps(const SphereMapSurface& a, const SphereMapSurface&
     const size_t end = std::min(rotations.size(), begin + chunk);
     tbb::parallel_for(begin, end, [&](size_t r) {
       const Mat3 R = rotations[r].toRotationMatrix();
+      std::vector<Vec3> b_values(samples.size());
+      for (size_t i = 0; i < samples.size(); ++i) b_values[i] = b.at(R * samples[i]);
+      const Mat3 Q = options.rotate_surfaces ? kabsch(a_values, b_values) : Mat3::Identity();
       double e = 0.0;
       for (size_t i = 0; i < samples.size(); ++i)
-        e += (a_values[i] - b.at(R * samples[i])).squaredNorm();
+        e += (a_values[i] - Q * b_values[i]).squaredNorm();
       energy[r] = e / samples.size();
     });
     report_progress(progress, "align", 0.7 * end / rotations.size());

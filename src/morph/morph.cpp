@@ -1,6 +1,7 @@
 // The morph pipeline: parametrize, align, constrain, sample, write.
 #include "globe/morph/morph.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -12,16 +13,86 @@
 #include "globe/mesh/validate.h"
 #include "globe/remesh/orient.h"
 #include "globe/remesh/remesh.h"
+#include "globe/render/render.h"
 #include "globe/sphere/stretch.h"
 
 namespace globe {
 
 namespace {
 
-// Maps a sub-task's progress into [lo, hi] of one stage.
-Progress sub_progress(const Progress& progress, double lo, double hi) {
+// A per-model sub-task's progress under its own stage name ("param 2/3 optimize"), so that the
+// fractions of one model's stages are not mixed with the next model's.
+Progress model_progress(const Progress& progress, const std::string& prefix, int m, int k) {
   if (!progress) return {};
-  return [=](std::string_view stage, double f) { return progress(stage, lo + (hi - lo) * f); };
+  const std::string head = prefix + " " + std::to_string(m + 1) + "/" + std::to_string(k);
+  return [=](std::string_view stage, double f) {
+    return progress(stage == prefix ? head : head + " " + std::string(stage), f);
+  };
+}
+
+std::string feature_list_name(const MorphOptions& o, const std::string& model, size_t m) {
+  if (m < o.feature_names.size() && !o.feature_names[m].empty()) return o.feature_names[m];
+  return "the features of " + model;
+}
+
+// The feature lists against the models as given (file numbering): one list per model, equal
+// lengths, every index in range, no vertex twice. One line each, naming the list and the model.
+void check_feature_lists(const MorphOptions& o, std::span<const std::string> names,
+                         std::span<const Index> vertices, std::span<const Index> faces) {
+  const size_t k = names.size();
+  if (o.features.empty()) return;
+  if (o.features.size() != k)
+    throw_invalid_input("morph: " + std::to_string(o.features.size()) + " feature lists for " +
+                        std::to_string(k) + " models; give one per model, in the same order");
+  if (o.features[0].empty())
+    throw_invalid_input("morph: " + feature_list_name(o, names[0], 0) +
+                        " lists no feature; give at least one point per model");
+  for (size_t m = 1; m < k; ++m)
+    if (o.features[m].size() != o.features[0].size())
+      throw_invalid_input("morph: " + feature_list_name(o, names[m], m) + " lists " +
+                          std::to_string(o.features[m].size()) + " features but " +
+                          feature_list_name(o, names[0], 0) + " lists " +
+                          std::to_string(o.features[0].size()) +
+                          "; the lists must name corresponding points in the same order");
+  for (size_t m = 0; m < k; ++m) {
+    const std::string list = feature_list_name(o, names[m], m);
+    std::vector<std::pair<Index, size_t>> used;
+    for (size_t i = 0; i < o.features[m].size(); ++i) {
+      const FeaturePoint& p = o.features[m][i];
+      if (p.vertex >= 0) {
+        if (p.vertex >= vertices[m])
+          throw_invalid_input(list + ": feature " + std::to_string(i) + " is vertex " +
+                              std::to_string(p.vertex) + " but " + names[m] + " has " +
+                              std::to_string(vertices[m]) +
+                              " vertices; indices count from 0 in the file's vertex order");
+        used.emplace_back(p.vertex, i);
+      } else if (p.face >= faces[m]) {
+        throw_invalid_input(list + ": feature " + std::to_string(i) + " is in face " +
+                            std::to_string(p.face) + " but " + names[m] + " has " +
+                            std::to_string(faces[m]) +
+                            " faces; indices count from 0 in the file's face order");
+      } else if (p.face < 0) {
+        throw_invalid_input(list + ": feature " + std::to_string(i) +
+                            " names neither a vertex nor a face");
+      }
+    }
+    std::sort(used.begin(), used.end());
+    for (size_t j = 1; j < used.size(); ++j)
+      if (used[j].first == used[j - 1].first)
+        throw_invalid_input(list + ": features " + std::to_string(used[j - 1].second) + " and " +
+                            std::to_string(used[j].second) + " are both vertex " +
+                            std::to_string(used[j].first) + " of " + names[m] +
+                            "; give each feature its own vertex");
+  }
+}
+
+// Model m's positions placed at model 0's centroid and size, turned by Q.
+void place(std::vector<Vec3>& positions, const SurfaceNormalization& own,
+           const SurfaceNormalization& base, const Mat3& Q, MorphModelReport& rep) {
+  const double scale = base.scale / own.scale;
+  for (Vec3& p : positions) p = base.centroid + scale * (Q * (p - own.centroid));
+  rep.centroid = own.centroid;
+  rep.scale = scale;
 }
 
 nlohmann::json quaternion_json(const Eigen::Quaterniond& q) {
@@ -106,18 +177,15 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
                         " rotations given for " + std::to_string(k) +
                         " models; give one, or one per model after the first");
   const bool constrained = !options.features.empty();
-  if (constrained) {
-    if (static_cast<int>(options.features.size()) != k)
-      throw_invalid_input("morph: " + std::to_string(options.features.size()) +
-                          " feature files for " + std::to_string(k) +
-                          " models; give one per model, in the same order");
-    for (int m = 1; m < k; ++m)
-      if (options.features[m].size() != options.features[0].size())
-        throw_invalid_input("morph: " + meshes[m].name + " has " +
-                            std::to_string(options.features[m].size()) + " features but " +
-                            meshes[0].name + " has " + std::to_string(options.features[0].size()) +
-                            "; feature lists must correspond one to one");
-    if (options.features[0].empty()) throw_invalid_input("morph: the feature lists are empty");
+  {
+    std::vector<std::string> names;
+    std::vector<Index> nv, nf;
+    for (const Mesh& mesh : meshes) {
+      names.push_back(mesh.name.empty() ? "model " + std::to_string(names.size()) : mesh.name);
+      nv.push_back(mesh.n_vertices());
+      nf.push_back(mesh.n_faces());
+    }
+    check_feature_lists(options, names, nv, nf);
   }
 
   MorphResult result;
@@ -135,8 +203,8 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
   Stopwatch clock;
   result.sphere_points.resize(k);
   for (int m = 0; m < k; ++m) {
-    const SphereParamResult p = parametrize_sphere(
-        models[m], options.param, sub_progress(progress, double(m) / k, double(m + 1) / k));
+    const SphereParamResult p =
+        parametrize_sphere(models[m], options.param, model_progress(progress, "param", m, k));
     auto& rep = result.models[m];
     rep.name = models[m].name;
     rep.vertices = models[m].n_vertices();
@@ -145,6 +213,8 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
     rep.stretch_efficiency = p.stretch_efficiency;
     rep.flipped_triangles = p.flipped_triangles;
     rep.seconds_param = p.seconds_total;
+    rep.param_converged = p.converged;
+    rep.rms_stretch = p.rms_stretch;
     result.sphere_points[m] = p.sphere_points;
   }
   result.seconds_param = clock.seconds();
@@ -160,7 +230,7 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
       AlignResult a;
       if (options.align == AlignMode::Automatic) {
         a = align_sphere_maps(base, other, options.alignment,
-                              sub_progress(progress, double(m - 1) / (k - 1), double(m) / (k - 1)));
+                              model_progress(progress, "align", m - 1, k - 1));
       } else {
         const auto& q =
             options.rotations.size() == 1 ? options.rotations[0] : options.rotations[m - 1];
@@ -169,6 +239,8 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
         a = refine_alignment(base, other, q, measure);
       }
       rep.rotation = a.rotation;
+      rep.surface_rotation = a.surface_rotation;
+      if (options.align == AlignMode::Automatic) rep.alignment = a;
       rep.residual = a.residual;
       rep.residual_identity = a.residual_identity;
       result.sphere_points[m] = rotate_sphere_points(result.sphere_points[m], a.rotation);
@@ -194,9 +266,9 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
     }
     for (int m = 0; m < k; ++m) {
       auto& rep = result.models[m];
-      rep.constrain = constrain_sphere_map(
-          models[m], result.sphere_points[m], feature_vertices[m], result.feature_targets,
-          options.constrain, sub_progress(progress, double(m) / k, double(m + 1) / k));
+      rep.constrain = constrain_sphere_map(models[m], result.sphere_points[m], feature_vertices[m],
+                                           result.feature_targets, options.constrain,
+                                           model_progress(progress, "constrain", m, k));
       rep.stretch_efficiency = rep.constrain.stretch_efficiency;
       rep.flipped_triangles = rep.constrain.flipped_triangles;
       rep.feature_max_error = rep.constrain.max_error;
@@ -222,9 +294,13 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
     queries[i] = (result.orientation.transpose() * domain.sphere_points[i]).normalized();
   std::vector<SurfaceSamples> samples;
   std::vector<std::string> names;
+  const SurfaceNormalization base = surface_normalization(models[0]);
   for (int m = 0; m < k; ++m) {
     samples.push_back(sample_surface(models[m], result.sphere_points[m], queries));
     names.push_back(models[m].name);
+    if (options.normalize && m > 0)
+      place(samples.back().positions, surface_normalization(models[m]), base,
+            result.models[m].surface_rotation.toRotationMatrix(), result.models[m]);
     report_progress(progress, "sample", double(m + 1) / k);
   }
   result.morph = make_morphable(domain.grid, samples, names);
@@ -233,48 +309,176 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
   return result;
 }
 
+MorphResult morph_geometry_images(std::span<const GeometryImageFolder> images,
+                                  std::span<const std::string> names, const MorphOptions& options) {
+  Stopwatch total;
+  const int k = static_cast<int>(images.size());
+  if (k < 2)
+    throw_invalid_input("morph: " + std::to_string(k) + " model(s) given; a morph needs 2 or more");
+  auto name_of = [&](int m) {
+    return m < static_cast<int>(names.size()) ? names[m] : "model " + std::to_string(m);
+  };
+  auto grid_of = [&](int m) {
+    return domain_name(images[m].domain) + " n=" + std::to_string(images[m].n);
+  };
+  for (int m = 1; m < k; ++m)
+    if (images[m].domain != images[0].domain || images[m].n != images[0].n)
+      throw_invalid_input("morph: " + name_of(m) + " is a geometry image over " + grid_of(m) +
+                          " but " + name_of(0) + " is over " + grid_of(0) +
+                          "; remesh both over one domain and n (globe remesh MODEL --domain " +
+                          domain_name(images[0].domain) + " -n " + std::to_string(images[0].n) +
+                          " -o DIR)");
+  if (!options.inputs_set_grid && (images[0].domain != options.domain || images[0].n != options.n))
+    throw_invalid_input("morph: the geometry images are over " + grid_of(0) + " (" + name_of(0) +
+                        ") but --domain " + domain_name(options.domain) + " -n " +
+                        std::to_string(options.n) +
+                        " was asked; leave out --domain and -n, or remesh the models over those");
+  if (!options.features.empty())
+    throw_invalid_input(
+        "morph: --features needs the meshes (their maps are constrained here); "
+        "pass the models' mesh files instead of geometry-image folders");
+  if (options.align == AlignMode::Given)
+    throw_invalid_input(
+        "morph: --rotation needs the meshes (geometry images are used as "
+        "sampled); pass the models' mesh files instead of geometry-image folders");
+  MorphResult result;
+  result.domain = images[0].domain;
+  result.n = images[0].n;
+  result.models.resize(k);
+  Stopwatch clock;
+  std::vector<SurfaceSamples> samples(k);
+  std::vector<std::string> model_names;
+  for (int m = 0; m < k; ++m) {
+    samples[m].positions = images[m].positions;
+    samples[m].colors = images[m].colors;
+    samples[m].valid = images[m].valid;
+    samples[m].invalid_samples = images[m].invalid_samples();
+    model_names.push_back(name_of(m));
+    auto& rep = result.models[m];
+    rep.name = name_of(m);
+    rep.input = "geometry image";
+  }
+  MorphableGeometryImage morph = make_morphable(images[0].grid, samples, model_names);
+  if (options.normalize) {
+    // The remesh vertices stand in for the surfaces: the images sample them densely.
+    Mesh base_mesh;
+    base_mesh.faces = morph.faces;
+    base_mesh.positions = morph.positions[0];
+    const SurfaceNormalization base = surface_normalization(base_mesh);
+    for (int m = 1; m < k; ++m) {
+      Mesh mesh;
+      mesh.name = name_of(m);
+      mesh.faces = morph.faces;
+      mesh.positions = morph.positions[m];
+      place(morph.positions[m], surface_normalization(mesh), base, Mat3::Identity(),
+            result.models[m]);
+    }
+  }
+  for (int m = 0; m < k; ++m) {
+    result.models[m].vertices = morph.n_vertices();
+    result.models[m].faces = morph.n_faces();
+  }
+  result.morph = std::move(morph);
+  result.seconds_sample = clock.seconds();
+  result.seconds = total.seconds();
+  return result;
+}
+
+namespace {
+
+// frame_NNN.ply, morph.glb, strip.png and report.json of a finished morph.
+void write_morph_outputs(MorphResult& result, const std::filesystem::path& out_dir,
+                         const MorphOptions& options, const Progress& progress) {
+  Stopwatch clock;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw_io_error(out_dir.string() + ": cannot create the output folder: " + ec.message());
+  if (options.frames > 0) {
+    const auto weights = morph_path_weights(result.morph.n_models(), options.frames);
+    for (size_t f = 0; f < weights.size(); ++f) {
+      const Mesh frame = morph_mesh(result.morph, weights[f]);
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%03zu.ply", f);
+      write_mesh(frame, out_dir / name, {.binary = true});
+      result.files.push_back(name);
+      report_progress(progress, "write", double(f + 1) / weights.size());
+    }
+  }
+  write_morph_glb(out_dir / "morph.glb", result.morph, options.glb);
+  result.files.push_back("morph.glb");
+  result.seconds_write = clock.seconds();
+  if (options.strip.panels > 0) {
+    clock.reset();
+    report_progress(progress, "strip", 0.0);
+    write_picture(out_dir / "strip.png", morph_strip(result.morph, options.strip));
+    result.files.push_back("strip.png");
+    result.seconds_strip = clock.seconds();
+    report_progress(progress, "strip", 1.0);
+  }
+  result.files.push_back("report.json");
+  write_string_atomically(out_dir / "report.json", morph_report(result).dump(2) + "\n");
+}
+
+bool is_geometry_image_folder(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::is_directory(p, ec);
+}
+
+}  // namespace
+
 MorphResult morph_files(std::span<const std::filesystem::path> inputs,
                         const std::filesystem::path& out_dir, const MorphOptions& options,
                         const Progress& progress) {
   if (inputs.size() < 2)
     throw_invalid_input("morph: " + std::to_string(inputs.size()) +
                         " model(s) given; a morph needs 2 or more");
-  std::vector<Mesh> meshes;
-  MorphOptions local = options;
-  for (size_t m = 0; m < inputs.size(); ++m) {
-    const Mesh raw = read_mesh(inputs[m]);
-    PreparedMesh prepared = prepare_pipeline_input(raw);
-    if (m < local.features.size())
-      local.features[m] = renumber_features(raw, prepared, local.features[m]);
-    meshes.push_back(std::move(prepared.mesh));
+  // Options are checked before minutes of parametrization.
+  if (options.strip.panels != 0 && options.strip.panels < 2)
+    throw_invalid_input("morph: --strip " + std::to_string(options.strip.panels) +
+                        " panels; give 0 (no strip) or at least 2");
+  size_t folders = 0;
+  for (const auto& p : inputs) folders += is_geometry_image_folder(p) ? 1 : 0;
+  if (folders > 0 && folders < inputs.size()) {
+    std::string folder, mesh;
+    for (const auto& p : inputs) (is_geometry_image_folder(p) ? folder : mesh) = p.string();
+    throw_invalid_input("morph: " + mesh + " is a mesh but " + folder +
+                        " is a geometry-image folder; pass only meshes (parametrized and aligned "
+                        "here) or only folders of `globe remesh` over one domain and n");
   }
-  MorphResult result = morph_models(meshes, local, progress);
-  Stopwatch clock;
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw_io_error(out_dir.string() + ": cannot create the output folder: " + ec.message());
-  std::vector<Mesh> frames;
-  if (options.frames > 0) {
-    const auto weights = morph_path_weights(result.morph.n_models(), options.frames);
-    for (size_t f = 0; f < weights.size(); ++f) {
-      Mesh frame = morph_mesh(result.morph, weights[f]);
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%03zu.ply", f);
-      write_mesh(frame, out_dir / name, {.binary = true});
-      result.files.push_back(name);
-      report_progress(progress, "write", double(f + 1) / weights.size());
-      if (options.render_strip) frames.push_back(std::move(frame));
+  MorphResult result;
+  if (folders > 0) {
+    std::vector<GeometryImageFolder> images;
+    std::vector<std::string> names;
+    for (const auto& p : inputs) {
+      images.push_back(read_geometry_image_folder(p));
+      names.push_back(p.string());
     }
+    result = morph_geometry_images(images, names, options);
+  } else {
+    std::vector<Mesh> meshes;
+    MorphOptions local = options;
+    std::vector<Mesh> raws;
+    for (const auto& p : inputs) raws.push_back(read_mesh(p));
+    {
+      std::vector<std::string> names;
+      std::vector<Index> nv, nf;
+      for (const Mesh& raw : raws) {
+        names.push_back(raw.name);
+        nv.push_back(raw.n_vertices());
+        nf.push_back(raw.n_faces());
+      }
+      check_feature_lists(options, names, nv, nf);
+    }
+    for (size_t m = 0; m < raws.size(); ++m) {
+      PreparedMesh prepared = prepare_pipeline_input(raws[m]);
+      if (m < local.features.size())
+        local.features[m] = renumber_features(raws[m], prepared, local.features[m]);
+      meshes.push_back(std::move(prepared.mesh));
+    }
+    raws.clear();
+    result = morph_models(meshes, local, progress);
   }
-  write_morph_glb(out_dir / "morph.glb", result.morph, options.glb);
-  result.files.push_back("morph.glb");
-  if (options.render_strip && !frames.empty()) {
-    options.render_strip(frames, out_dir / "strip.png");
-    result.files.push_back("strip.png");
-  }
-  result.files.push_back("report.json");
-  result.seconds_write = clock.seconds();
-  write_string_atomically(out_dir / "report.json", morph_report(result).dump(2) + "\n");
+  write_morph_outputs(result, out_dir, options, progress);
   return result;
 }
 
@@ -284,20 +488,34 @@ nlohmann::json morph_report(const MorphResult& r) {
   j["n"] = r.n;
   j["models"] = nlohmann::json::array();
   for (const auto& m : r.models) {
-    nlohmann::json x = {
-        {"name", m.name},
-        {"vertices", m.vertices},
-        {"faces", m.faces},
-        {"stretch_efficiency_free", m.stretch_efficiency_free},
-        {"stretch_efficiency", m.stretch_efficiency},
-        {"stretch_ratio",
-         m.stretch_efficiency_free > 0 ? m.stretch_efficiency / m.stretch_efficiency_free : 0.0},
-        {"flipped_triangles", m.flipped_triangles},
-        {"rotation", quaternion_json(m.rotation)},
-        {"alignment_residual", m.residual},
-        {"alignment_residual_identity", m.residual_identity},
-        {"seconds_param", m.seconds_param},
-        {"seconds_align", m.seconds_align}};
+    nlohmann::json x = {{"name", m.name},
+                        {"input", m.input},
+                        {"vertices", m.vertices},
+                        {"faces", m.faces},
+                        {"placement",
+                         {{"centroid", {m.centroid.x(), m.centroid.y(), m.centroid.z()}},
+                          {"scale", m.scale},
+                          {"rotation", quaternion_json(m.surface_rotation)}}}};
+    if (m.input == "mesh") {
+      x["stretch_efficiency_free"] = m.stretch_efficiency_free;
+      x["stretch_efficiency"] = m.stretch_efficiency;
+      x["stretch_ratio"] =
+          m.stretch_efficiency_free > 0 ? m.stretch_efficiency / m.stretch_efficiency_free : 0.0;
+      x["rms_stretch_free"] = m.rms_stretch;
+      x["param_converged"] = m.param_converged;
+      x["flipped_triangles"] = m.flipped_triangles;
+      x["rotation"] = quaternion_json(m.rotation);
+      x["surface_rotation"] = quaternion_json(m.surface_rotation);
+      x["alignment_residual"] = m.residual;
+      x["alignment_residual_identity"] = m.residual_identity;
+      if (m.alignment.evaluations > 0)
+        x["alignment_search"] = {{"residual_search", m.alignment.residual_search},
+                                 {"evaluations", m.alignment.evaluations},
+                                 {"iterations", m.alignment.iterations},
+                                 {"seconds", m.alignment.seconds}};
+      x["seconds_param"] = m.seconds_param;
+      x["seconds_align"] = m.seconds_align;
+    }
     if (!r.feature_targets.empty())
       x["constrain"] = {{"feature_max_error", m.feature_max_error},
                         {"steps", m.constrain.steps},
@@ -317,9 +535,13 @@ nlohmann::json morph_report(const MorphResult& r) {
   j["remesh_faces"] = r.morph.n_faces();
   j["colors"] = r.morph.has_colors();
   j["files"] = r.files;
-  j["seconds"] = {{"param", r.seconds_param},         {"align", r.seconds_align},
-                  {"constrain", r.seconds_constrain}, {"sample", r.seconds_sample},
-                  {"write", r.seconds_write},         {"total", r.seconds + r.seconds_write}};
+  j["seconds"] = {{"param", r.seconds_param},
+                  {"align", r.seconds_align},
+                  {"constrain", r.seconds_constrain},
+                  {"sample", r.seconds_sample},
+                  {"write", r.seconds_write},
+                  {"strip", r.seconds_strip},
+                  {"total", r.seconds + r.seconds_write + r.seconds_strip}};
   return j;
 }
 

@@ -68,7 +68,31 @@ TEST(Align, RotatingBackGivesTheMapsThatCorrespond) {
   EXPECT_LE(r.residual, alignment_residual(a, b0, Mat3::Identity(), samples) * (1 + 1e-9));
   const std::vector<Vec3> back = rotate_sphere_points(turned, r.rotation);
   const SphereMapSurface aligned(m1, back);
-  EXPECT_NEAR(alignment_residual(a, aligned, Mat3::Identity(), samples), r.residual, 1e-9);
+  EXPECT_NEAR(alignment_residual(a, aligned, Mat3::Identity(), samples,
+                                 r.surface_rotation.toRotationMatrix()),
+              r.residual, 1e-9);
+}
+
+TEST(Align, RecoversTheTurnInSpaceOfARotatedCopy) {
+  // b is a turned in space by P, with its map turned by q: the answer is R = qᵀ and Q = Pᵀ
+  // (a(s) = Q b(R s)); without rotate_surfaces the residual stays far from 0.
+  const Mesh mesh = test::bumpy_shape(4);
+  const std::vector<Vec3> map = test::radial_map(mesh);
+  SplitMix rng{99};
+  Eigen::Quaterniond q = random_rotation(rng), P = random_rotation(rng);
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  if (P.w() < 0) P.coeffs() = -P.coeffs();
+  Mesh turned = mesh;
+  for (Vec3& p : turned.positions) p = P * p;
+  const SphereMapSurface a(mesh, map);
+  const SphereMapSurface b(turned, rotate_sphere_points(map, q));
+  const AlignResult r = align_sphere_maps(a, b);
+  EXPECT_LT(r.rotation.angularDistance(q.conjugate()), 1e-6) << "residual " << r.residual;
+  EXPECT_LT(r.surface_rotation.angularDistance(P.conjugate()), 1e-6);
+  EXPECT_LT(r.residual, 1e-12);
+  AlignOptions fixed;
+  fixed.rotate_surfaces = false;
+  EXPECT_GT(align_sphere_maps(a, b, fixed).residual, 1e-3);
 }
 
 }  // namespace

@@ -103,15 +103,32 @@ TEST(MorphPipeline, RejectsBadInputWithOneLine) {
   MorphOptions o = small_options();
   EXPECT_NE(error_of([&] { morph_models(std::span(two).first(1), o); }).find("needs 2 or more"),
             std::string::npos);
+  // The feature lists, named by their files when given (the CLI's messages, test_morph_cli).
+  const std::string nv = std::to_string(b.n_vertices()), nf = std::to_string(b.n_faces());
   o.features = {{{.vertex = 0}, {.vertex = 1}}, {{.vertex = 0}}};
-  EXPECT_NE(error_of([&] { morph_models(two, o); }).find("feature lists must correspond"),
-            std::string::npos);
+  o.feature_names = {"a.txt", "b.txt"};
+  EXPECT_EQ(error_of([&] { morph_models(two, o); }),
+            "morph: b.txt lists 1 features but a.txt lists 2; the lists must name corresponding "
+            "points in the same order");
   o.features = {{{.vertex = 0}}, {{.vertex = 100000}}};
-  EXPECT_NE(error_of([&] { morph_models(two, o); }).find("vertex 100000 is out of range"),
-            std::string::npos);
-  o.features = {{{.vertex = 0}, {.vertex = 0}}, {{.vertex = 1}, {.vertex = 2}}};
-  EXPECT_NE(error_of([&] { morph_models(two, o); }).find("are both on vertex 0"),
-            std::string::npos);
+  EXPECT_EQ(error_of([&] { morph_models(two, o); }),
+            "b.txt: feature 0 is vertex 100000 but " + b.name + " has " + nv +
+                " vertices; indices count from 0 in the file's vertex order");
+  o.features = {{{.vertex = 0}}, {{.face = 100000, .bary = {0.2, 0.3, 0.5}}}};
+  EXPECT_EQ(error_of([&] { morph_models(two, o); }),
+            "b.txt: feature 0 is in face 100000 but " + b.name + " has " + nf +
+                " faces; indices count from 0 in the file's face order");
+  o.features = {{{.vertex = 4}, {.vertex = 1}, {.vertex = 4}},
+                {{.vertex = 1}, {.vertex = 2}, {.vertex = 3}}};
+  EXPECT_EQ(error_of([&] { morph_models(two, o); }),
+            "a.txt: features 0 and 2 are both vertex 4 of " + a.name +
+                "; give each feature its own vertex");
+  o.feature_names = {};
+  o.features = {{{.vertex = 0}}, {{.vertex = 100000}}};
+  EXPECT_EQ(error_of([&] { morph_models(two, o); }).rfind("the features of " + b.name, 0), 0u);
+  o.features = {{{.vertex = 0}}};
+  EXPECT_EQ(error_of([&] { morph_models(two, o); }),
+            "morph: 1 feature lists for 2 models; give one per model, in the same order");
   o.features = {};
   o.align = AlignMode::Given;
   EXPECT_NE(error_of([&] { morph_models(two, o); }).find("rotations given"), std::string::npos);

@@ -4,6 +4,8 @@
 // here), the stretch efficiency kept ≥ 0.8 × the unconstrained one. Minutes: label "long".
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
+
 #include "globe/core/random.h"
 #include "globe/mesh/validate.h"
 #include "globe/morph/morph.h"
@@ -27,6 +29,8 @@ Normalized normalized(const Mesh& mesh, const std::vector<Vec3>& s) {
   return {&mesh, std::make_unique<SphereLocator>(s, mesh.faces), ref.centroid(), ref.scale()};
 }
 
+// min over rotations Q of space of the mean |a(s) − Q b(R s)|², Q by the SVD of the
+// cross-covariance (Kabsch, computed here), as the alignment defines its residual.
 double residual(const Normalized& a, const Normalized& b, const Mat3& R,
                 const std::vector<Vec3>& samples) {
   std::vector<Vec3> turned;
@@ -34,9 +38,19 @@ double residual(const Normalized& a, const Normalized& b, const Mat3& R,
   SampleOptions no_extras{.normals = false, .colors = false, .texcoords = false};
   const SurfaceSamples pa = sample_surface(*a.mesh, *a.locator, samples, no_extras);
   const SurfaceSamples pb = sample_surface(*b.mesh, *b.locator, turned, no_extras);
+  std::vector<Vec3> va, vb;
+  Mat3 H = Mat3::Zero();
+  for (size_t i = 0; i < samples.size(); ++i) {
+    va.push_back((pa.positions[i] - a.c) / a.scale);
+    vb.push_back((pb.positions[i] - b.c) / b.scale);
+    H += va.back() * vb.back().transpose();
+  }
+  Eigen::JacobiSVD<Mat3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 D = Mat3::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  const Mat3 Q = svd.matrixU() * D * svd.matrixV().transpose();
   double e = 0.0;
-  for (size_t i = 0; i < samples.size(); ++i)
-    e += ((pa.positions[i] - a.c) / a.scale - (pb.positions[i] - b.c) / b.scale).squaredNorm();
+  for (size_t i = 0; i < samples.size(); ++i) e += (va[i] - Q * vb[i]).squaredNorm();
   return e / samples.size();
 }
 

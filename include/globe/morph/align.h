@@ -2,7 +2,9 @@
 // only defined up to a rotation of S, and a morph between two models interpolates the surface
 // points that share a sphere point, so the maps must first be turned to correspond. With both
 // surfaces normalized (area-weighted centroid at 0, RMS radius 1), find the rotation R of S
-// minimizing E(R) = mean over sphere samples s of |A(s) − B(R s)|²:
+// minimizing E(R) = min over Q mean over sphere samples s of |A(s) − Q B(R s)|², where Q is a
+// rotation of space (Kabsch, exact for each R: models need not share an orientation in space;
+// AlignOptions::rotate_surfaces = false keeps Q = I):
 //   global search: E on a coarse sample set for a deterministic near-uniform set of rotations
 //     (a super-Fibonacci spiral in the unit quaternions)
 //   local refinement of the best few (distinct) rotations: Levenberg–Marquardt on
@@ -45,7 +47,18 @@ class SphereMapSurface {
   double scale_ = 1.0;
 };
 
+/// Area-weighted centroid of a surface and its RMS radius about it (over face centroids), the
+/// normalization of SphereMapSurface. Throws globe::Error(InvalidInput) for a surface without area.
+struct SurfaceNormalization {
+  Vec3 centroid = Vec3::Zero();
+  double scale = 1.0;
+};
+SurfaceNormalization surface_normalization(const Mesh& mesh);
+
 struct AlignOptions {
+  /// Also turn B in space: for every R the rotation Q minimizing the residual (Kabsch). False:
+  /// Q = I, for models already posed alike.
+  bool rotate_surfaces = true;
   int samples = 4096;           ///< sphere samples of the refined residual (Fibonacci set), ≥ 16
   int search_samples = 256;     ///< samples per rotation in the global search, ≥ 16
   int search_rotations = 4096;  ///< rotations of the global search (mean spacing ~0.18 rad), ≥ 1
@@ -56,6 +69,9 @@ struct AlignOptions {
 struct AlignResult {
   /// R as a unit quaternion (w ≥ 0): the surface point of B at R s corresponds to A's at s.
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  /// Q as a unit quaternion (w ≥ 0): the normalized A(s) ≈ Q B(R s) (identity without
+  /// rotate_surfaces).
+  Eigen::Quaterniond surface_rotation = Eigen::Quaterniond::Identity();
   double residual = 0.0;           ///< E(R) on the refinement samples (normalized units²)
   double residual_identity = 0.0;  ///< E(I), the maps as they were
   double residual_search = 0.0;    ///< best E of the global search (its coarse samples)
@@ -71,9 +87,13 @@ std::vector<Eigen::Quaterniond> uniform_rotations(int count);
 /// `count` near-uniform unit vectors (Fibonacci spiral). Throws InvalidInput if count < 1.
 std::vector<Vec3> fibonacci_sphere(int count);
 
-/// E(R) = mean over `samples` of |a(s) − b(R s)|².
+/// Mean over `samples` of |a(s) − Q b(R s)|² for a given rotation Q of space.
 double alignment_residual(const SphereMapSurface& a, const SphereMapSurface& b, const Mat3& R,
-                          std::span<const Vec3> samples);
+                          std::span<const Vec3> samples, const Mat3& Q = Mat3::Identity());
+
+/// The rotation Q of space minimizing Σ |a(s) − Q b(R s)|² over `samples` (Kabsch; det Q = +1).
+Mat3 best_surface_rotation(const SphereMapSurface& a, const SphereMapSurface& b, const Mat3& R,
+                           std::span<const Vec3> samples);
 
 /// The rotation of S that best aligns b to a (see the header comment); progress stage "align".
 AlignResult align_sphere_maps(const SphereMapSurface& a, const SphereMapSurface& b,

@@ -2,8 +2,10 @@
 // closed genus-0 models → spherical parametrizations → rigid alignment of the maps to the first
 // (align.h) or a given rotation → optionally feature constraints (features.h: every model's
 // features moved to common sphere points, the maps staying embeddings) → geometry images of all
-// models over one domain and n (the first model's D → M orientation shared by all) → a
-// MorphableGeometryImage (morphable.h) → frames, morph.glb and report.json.
+// models over one domain and n (the first model's D → M orientation shared by all), every model
+// placed at the first's centroid, size and pose → a MorphableGeometryImage (morphable.h) →
+// frames, morph.glb, strip.png and report.json. Geometry-image folders (`globe remesh` output,
+// gim/folder.h) of one domain and n can be morphed as they are (morph_geometry_images).
 #pragma once
 
 #include <filesystem>
@@ -16,6 +18,7 @@
 
 #include "globe/core/progress.h"
 #include "globe/domain/domain.h"
+#include "globe/gim/folder.h"
 #include "globe/mesh/mesh.h"
 #include "globe/morph/align.h"
 #include "globe/morph/features.h"
@@ -48,23 +51,39 @@ struct MorphOptions {
   /// Share the first model's D → M orientation (remesh/orient.h) with every model; false samples
   /// the aligned maps as they are.
   bool optimize_orientation = true;
+  /// Names of the feature lists for messages (e.g. their files), one per model; empty: "the
+  /// features of MODEL".
+  std::vector<std::string> feature_names = {};
+  /// Place every model at model 0's area-weighted centroid and RMS radius, turned by the
+  /// alignment's surface rotation (AlignResult::surface_rotation), so that the morph changes
+  /// shape, not size or pose. False: the positions as the files have them.
+  bool normalize = true;
+  /// Geometry-image inputs: their common domain and n are used (true), or must equal `domain`
+  /// and `n` (false, e.g. when the user gave them).
+  bool inputs_set_grid = true;
   MorphGlbOptions glb = {};
-  /// morph_files only: draws the PNG strip of the frames (e.g. with the render stage); empty =
-  /// no strip. Called with the frame meshes and the path to write.
-  std::function<void(std::span<const Mesh> frames, const std::filesystem::path& png)> render_strip =
-      {};
+  MorphStripOptions strip = {};  ///< morph_files: strip.png (panels = 0: none)
 };
 
 struct MorphModelReport {
   std::string name;
+  std::string input = "mesh";  ///< "mesh" or "geometry image" (a folder, used as sampled)
   Index vertices = 0;
   Index faces = 0;
   double stretch_efficiency_free = 0.0;  ///< S → M of the unconstrained map
   double stretch_efficiency = 0.0;       ///< S → M of the map that was sampled
   Index flipped_triangles = 0;           ///< of that map (det[a, b, c] ≤ 0)
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  ///< applied R (model 0: I)
+  /// Q: the turn in space of the normalized surface (AlignResult::surface_rotation; model 0: I).
+  Eigen::Quaterniond surface_rotation = Eigen::Quaterniond::Identity();
+  /// MorphOptions::normalize: positions became centroid₀ + scale · Q (p − centroid).
+  Vec3 centroid = Vec3::Zero();
+  double scale = 1.0;
   double residual = 0.0;           ///< alignment E(R) against model 0 (0 for model 0)
   double residual_identity = 0.0;  ///< E(I)
+  AlignResult alignment = {};      ///< the search's statistics (automatic alignment only)
+  bool param_converged = true;     ///< SphereParamResult::converged
+  double rms_stretch = 0.0;        ///< of the unconstrained map (SphereParamResult)
   double feature_max_error = 0.0;  ///< max |s(feature) − target| (0 without features)
   ConstrainResult constrain = {};  ///< the homotopy's statistics (features only)
   double seconds_param = 0.0;
@@ -88,21 +107,36 @@ struct MorphResult {
   double seconds_align = 0.0;
   double seconds_constrain = 0.0;
   double seconds_sample = 0.0;
-  double seconds_write = 0.0;
-  double seconds = 0.0;
+  double seconds_write = 0.0;  ///< frames and morph.glb
+  double seconds_strip = 0.0;  ///< strip.png
+  double seconds = 0.0;        ///< morph_models / morph_geometry_images
 };
 
 /// Runs the pipeline on k ≥ 2 closed genus-0 meshes (validated inputs, e.g. from
-/// load_pipeline_input). Progress stages "param", "align", "constrain", "sample". Throws
+/// load_pipeline_input). Progress stages "param I/K …", "align I/K", "constrain I/K", "sample".
+/// Throws
 /// globe::Error(InvalidInput) with one line for fewer than 2 models, bad options, feature lists
 /// that do not match (features.h), constraints that cannot be met without folding (naming the
 /// model and feature), and what parametrize_sphere throws.
 MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& options = {},
                          const Progress& progress = {});
 
-/// Loads `inputs` (load_pipeline_input), runs morph_models and writes into `out_dir` (created):
+/// The morph of k ≥ 2 geometry images as they were sampled (no parametrization or alignment:
+/// the pixels correspond as their remeshes made them; options.normalize places them as
+/// morph_models does, without a turn). Throws globe::Error(InvalidInput) with one line naming
+/// both models and the fix for images of different domain or n (or, with !inputs_set_grid,
+/// other than options.domain / options.n), for features or rotations (they need meshes), and
+/// for invalid (hole) samples.
+MorphResult morph_geometry_images(std::span<const GeometryImageFolder> images,
+                                  std::span<const std::string> names,
+                                  const MorphOptions& options = {});
+
+/// Loads `inputs` — all meshes (load_pipeline_input; morph_models) or all geometry-image folders
+/// (read_geometry_image_folder; morph_geometry_images) — and writes into `out_dir` (created):
 /// frame_000.ply … (binary PLY with normals, colours when present), morph.glb, strip.png
-/// (when options.render_strip is set) and report.json (morph_report). Every write is atomic.
+/// (morph_strip, unless options.strip.panels = 0) and report.json (morph_report). Every write is
+/// atomic. Progress stages "param I/K …", "align I/K", "constrain I/K", "sample", "write",
+/// "strip". Throws InvalidInput for a mix of meshes and folders.
 MorphResult morph_files(std::span<const std::filesystem::path> inputs,
                         const std::filesystem::path& out_dir, const MorphOptions& options = {},
                         const Progress& progress = {});

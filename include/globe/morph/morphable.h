@@ -2,7 +2,8 @@
 // share the remesh's connectivity, so a morph is a per-sample interpolation of their geometry
 // images. MorphableGeometryImage holds the shared connectivity and one position (and optional
 // colour) array per model; morph_mesh() blends them with any weight vector and recomputes the
-// normals; write_morph_glb() stores the set as one glTF 2.0 mesh with morph targets.
+// normals; write_morph_glb() stores the set as one glTF 2.0 mesh with morph targets;
+// morph_strip() draws frames along the path side by side (render stage).
 // Invariant: every model has the same #V entries, in the remesh vertex order of `faces`.
 #pragma once
 
@@ -14,6 +15,7 @@
 #include "globe/gim/domain_grid.h"
 #include "globe/mesh/mesh.h"
 #include "globe/remesh/sample.h"
+#include "globe/render/render.h"
 
 namespace globe {
 
@@ -65,5 +67,22 @@ struct MorphGlbOptions {
 /// globe::Error(IoError) when the file cannot be written.
 void write_morph_glb(const std::filesystem::path& path, const MorphableGeometryImage& morph,
                      const MorphGlbOptions& options = {});
+
+struct MorphStripOptions {
+  /// Frames drawn, evenly spaced along the path model 0 → … → k−1 (first and last included);
+  /// 0 = no strip, else ≥ 2.
+  int panels = 6;
+  int panel_size = 320;  ///< pixels per side of each square panel, 16 … 8192
+  /// The camera of every panel (render/render.h). The default looks at the side of a model
+  /// standing along +y; View::up = +z for models standing along z.
+  View view = {.azimuth_degrees = 90.0, .elevation_degrees = 10.0};
+  int supersample = 2;  ///< RenderOptions::supersample (1 … 4)
+  int gap = 4;          ///< pixels between panels
+};
+
+/// The frames of morph_path_weights(k, options.panels) rendered left to right with one camera
+/// and one frame (the union of the frames' bounding spheres), so that sizes compare. Throws
+/// globe::Error(InvalidInput) for panels of 1 or below 0 and what render_mesh throws.
+Picture morph_strip(const MorphableGeometryImage& morph, const MorphStripOptions& options = {});
 
 }  // namespace globe
