@@ -15,18 +15,22 @@ library's memory. See docs/python.md.
 """
 
 from ._core import (
+    Alignment,
     Cancelled,
     CompareResult,
     Domain,
     GeometryImage,
     Mesh,
     MeshInfo,
+    Morph,
     Parametrization,
     __version__,
+    align,
     compare,
     domain,
     info,
     lod,
+    morph,
     parametrize,
     read_geometry_image,
     read_mesh,
@@ -40,6 +44,7 @@ DOMAINS = ("tetra", "octa", "cube", "flat-octa")
 MAPS = ("optimized", "gnomonic", "2-slerp", "arvo-turk", "buss-fillmore", "area", "subdivision")
 
 __all__ = [
+    "Alignment",
     "Cancelled",
     "CompareResult",
     "DOMAINS",
@@ -48,12 +53,15 @@ __all__ = [
     "MAPS",
     "Mesh",
     "MeshInfo",
+    "Morph",
     "Parametrization",
     "__version__",
+    "align",
     "compare",
     "domain",
     "info",
     "lod",
+    "morph",
     "parametrize",
     "read_geometry_image",
     "read_mesh",

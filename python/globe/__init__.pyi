@@ -88,6 +88,31 @@ class Parametrization:
     seconds: float
     report: Optional[dict]
 
+class Morph:
+    positions: npt.NDArray[np.float64]  # (k, #V, 3)
+    colors: Optional[npt.NDArray[np.float32]]  # (k, #V, 3)
+    F: npt.NDArray[np.int32]
+    sphere_points: list[npt.NDArray[np.float64]]
+    feature_targets: Optional[npt.NDArray[np.float64]]
+    names: list[str]
+    n_models: int
+    domain: str
+    n: int
+    files: list[str]
+    report: dict[str, Any]  # the CLI's `globe morph --json`
+    def mesh(self, t: Union[float, Sequence[float]]) -> Mesh: ...
+
+class Alignment:
+    rotation: Tuple[float, float, float, float]
+    surface_rotation: Tuple[float, float, float, float]
+    residual: float
+    residual_identity: float
+    residual_search: float
+    evaluations: int
+    iterations: int
+    seconds: float
+    sphere_points: npt.NDArray[np.float64]
+
 class GeometryImage:
     domain: str
     n: int
@@ -158,3 +183,14 @@ def lod(image: GeometryImage) -> list[GeometryImage]: ...
 def compare(a: MeshLike, b: MeshLike, *, samples: int = 1000000, seed: int = 1,
             progress: Optional[Progress] = None) -> CompareResult: ...
 def domain(domain: str, *, n: int = 64, map: str = "optimized", cube_split: int = 4) -> Domain: ...
+def morph(models: Sequence[Union[MeshLike, PathLike]], *, domain: str = "octa", n: int = 64,
+          frames: int = 30, align: Union[str, Sequence[Sequence[float]]] = "auto",
+          features: Optional[Sequence[Union[PathLike, Sequence[Any]]]] = None,
+          normalize: bool = True, optimize_orientation: bool = True, effort: int = 2,
+          threads: int = 0, strip: int = 6, strip_size: int = 320,
+          output: Optional[PathLike] = None, progress: Optional[Progress] = None) -> Morph: ...
+def align(a: Union[Parametrization, Tuple[MeshLike, npt.ArrayLike]],
+          b: Union[Parametrization, Tuple[MeshLike, npt.ArrayLike]], *,
+          rotate_surfaces: bool = True, samples: int = 4096, search_samples: int = 256,
+          search_rotations: int = 4096, candidates: int = 4, max_iterations: int = 60,
+          progress: Optional[Progress] = None) -> Alignment: ...

@@ -30,6 +30,8 @@
 
 namespace globe::python {
 
+void bind_morph(py::module_& m);  // morph.cpp: globe.morph, globe.align
+
 namespace {
 
 using namespace pybind11::literals;
@@ -783,4 +785,5 @@ void bind_all(py::module_& m) {
 PYBIND11_MODULE(_core, m) {
   m.doc() = "globe's compiled core (use the `globe` package)";
   globe::python::bind_all(m);
+  globe::python::bind_morph(m);
 }

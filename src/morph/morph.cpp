@@ -384,11 +384,8 @@ MorphResult morph_geometry_images(std::span<const GeometryImageFolder> images,
   return result;
 }
 
-namespace {
-
-// frame_NNN.ply, morph.glb, strip.png and report.json of a finished morph.
-void write_morph_outputs(MorphResult& result, const std::filesystem::path& out_dir,
-                         const MorphOptions& options, const Progress& progress) {
+void write_morph_files(MorphResult& result, const std::filesystem::path& out_dir,
+                       const MorphOptions& options, const Progress& progress) {
   Stopwatch clock;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
@@ -418,6 +415,8 @@ void write_morph_outputs(MorphResult& result, const std::filesystem::path& out_d
   result.files.push_back("report.json");
   write_string_atomically(out_dir / "report.json", morph_report(result).dump(2) + "\n");
 }
+
+namespace {
 
 bool is_geometry_image_folder(const std::filesystem::path& p) {
   std::error_code ec;
@@ -478,7 +477,7 @@ MorphResult morph_files(std::span<const std::filesystem::path> inputs,
     raws.clear();
     result = morph_models(meshes, local, progress);
   }
-  write_morph_outputs(result, out_dir, options, progress);
+  if (!out_dir.empty()) write_morph_files(result, out_dir, options, progress);
   return result;
 }
 

@@ -53,7 +53,7 @@ def test_stub_and_py_typed_are_shipped():
 def test_stub_matches_the_compiled_signatures():
     stub = stub_functions()
     for name in ("read_mesh", "write_mesh", "info", "parametrize", "remesh", "lod", "compare",
-                 "domain"):
+                 "domain", "morph", "align"):
         runtime = runtime_signature(getattr(globe, name))
         assert list(stub[name]) == list(runtime), name
         for param, default in runtime.items():

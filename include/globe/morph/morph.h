@@ -135,11 +135,17 @@ MorphResult morph_geometry_images(std::span<const GeometryImageFolder> images,
 /// (read_geometry_image_folder; morph_geometry_images) — and writes into `out_dir` (created):
 /// frame_000.ply … (binary PLY with normals, colours when present), morph.glb, strip.png
 /// (morph_strip, unless options.strip.panels = 0) and report.json (morph_report). Every write is
-/// atomic. Progress stages "param I/K …", "align I/K", "constrain I/K", "sample", "write",
-/// "strip". Throws InvalidInput for a mix of meshes and folders.
+/// atomic; an empty `out_dir` writes nothing. Progress stages "param I/K …", "align I/K",
+/// "constrain I/K", "sample", "write", "strip". Throws InvalidInput for a mix of meshes and
+/// folders.
 MorphResult morph_files(std::span<const std::filesystem::path> inputs,
                         const std::filesystem::path& out_dir, const MorphOptions& options = {},
                         const Progress& progress = {});
+
+/// Writes the files of morph_files for a finished morph into `out_dir` (created) and appends
+/// their names to result.files. Throws globe::Error(IoError) when a file cannot be written.
+void write_morph_files(MorphResult& result, const std::filesystem::path& out_dir,
+                       const MorphOptions& options = {}, const Progress& progress = {});
 
 /// Every statistic of `result` as JSON (what report.json and `globe morph --json` print).
 nlohmann::json morph_report(const MorphResult& result);
