@@ -90,9 +90,17 @@ void run_morph(const MorphArgs& a) {
               domain_name(r.domain).c_str(), r.n, r.morph.n_vertices(), r.morph.n_faces(),
               a.output.c_str());
   for (const auto& m : r.models) {
-    std::printf("  %s: efficiency %.4f (free %.4f), rotation %.6f,%.6f,%.6f,%.6f, residual %.6g",
-                m.name.c_str(), m.stretch_efficiency, m.stretch_efficiency_free, m.rotation.w(),
-                m.rotation.x(), m.rotation.y(), m.rotation.z(), m.residual);
+    if (m.input == "geometry image") {
+      std::printf("  %s: geometry image, placed at scale %.4g\n", m.name.c_str(), m.scale);
+      continue;
+    }
+    std::printf(
+        "  %s: efficiency %.4f (free %.4f), rotation %.6f,%.6f,%.6f,%.6f, residual %.6g "
+        "(identity %.6g), placed at scale %.4g turned %.6f,%.6f,%.6f,%.6f",
+        m.name.c_str(), m.stretch_efficiency, m.stretch_efficiency_free, m.rotation.w(),
+        m.rotation.x(), m.rotation.y(), m.rotation.z(), m.residual, m.residual_identity, m.scale,
+        m.surface_rotation.w(), m.surface_rotation.x(), m.surface_rotation.y(),
+        m.surface_rotation.z());
     if (!r.feature_targets.empty()) std::printf(", feature error %.2g", m.feature_max_error);
     std::printf("\n");
   }

@@ -278,15 +278,20 @@ AlignResult align_sphere_maps(const SphereMapSurface& a, const SphereMapSurface&
   bool have = false;
   int evaluations = static_cast<int>(rotations.size());
   int iterations = 0;
-  for (size_t c = 0; c < picked.size(); ++c) {
-    AlignResult r = refine_alignment(a, b, rotations[picked[c]], options);
+  // The maps as they are also start a refinement, so the result is never worse than E(I)
+  // (nearly symmetric shapes have basins the coarse search ranks below the identity's).
+  std::vector<Eigen::Quaterniond> starts;
+  for (size_t i : picked) starts.push_back(rotations[i]);
+  starts.push_back(Eigen::Quaterniond::Identity());
+  for (size_t c = 0; c < starts.size(); ++c) {
+    AlignResult r = refine_alignment(a, b, starts[c], options);
     evaluations += r.evaluations;
     iterations += r.iterations;
     if (!have || r.residual < best.residual) {
       best = r;
       have = true;
     }
-    report_progress(progress, "align", 0.7 + 0.3 * (c + 1) / picked.size());
+    report_progress(progress, "align", 0.7 + 0.3 * (c + 1) / starts.size());
   }
   best.residual_search = energy[order.front()];
   best.evaluations = evaluations;

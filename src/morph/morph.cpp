@@ -14,6 +14,7 @@
 #include "globe/remesh/orient.h"
 #include "globe/remesh/remesh.h"
 #include "globe/render/render.h"
+#include "globe/sphere/param_file.h"
 #include "globe/sphere/stretch.h"
 
 namespace globe {
@@ -160,8 +161,12 @@ Eigen::Quaterniond parse_quaternion(const std::string& text) {
   return q;
 }
 
-MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& options,
-                         const Progress& progress) {
+namespace {
+
+// morph_models, or morph_parametrized when `given` holds every model's map (then not
+// parametrized again: its stretch is measured).
+MorphResult morph_impl(std::span<const Mesh> meshes, const std::vector<std::vector<Vec3>>* given,
+                       const MorphOptions& options, const Progress& progress) {
   Stopwatch total;
   const int k = static_cast<int>(meshes.size());
   if (k < 2)
@@ -192,6 +197,23 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
   result.domain = options.domain;
   result.n = options.n;
   result.models.resize(k);
+  if (given) {
+    if (static_cast<int>(given->size()) != k)
+      throw_invalid_input("morph: " + std::to_string(given->size()) + " sphere maps for " +
+                          std::to_string(k) + " models; give one per model");
+    for (int m = 0; m < k; ++m)
+      if ((*given)[m].size() != meshes[m].positions.size())
+        throw_invalid_input(meshes[m].name + ": " + std::to_string((*given)[m].size()) +
+                            " sphere points for " + std::to_string(meshes[m].n_vertices()) +
+                            " vertices; pass the parametrization of this mesh");
+    if (constrained)
+      for (const auto& list : options.features)
+        for (const FeaturePoint& p : list)
+          if (p.vertex < 0)
+            throw_invalid_input(
+                "morph: a face feature splits its face, which a given sphere "
+                "map does not cover; give the nearest vertex instead");
+  }
   // Face features become vertices before parametrizing (the surface is unchanged).
   std::vector<Mesh> models(meshes.begin(), meshes.end());
   std::vector<std::vector<Index>> feature_vertices(k);
@@ -203,8 +225,20 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
   Stopwatch clock;
   result.sphere_points.resize(k);
   for (int m = 0; m < k; ++m) {
-    const SphereParamResult p =
-        parametrize_sphere(models[m], options.param, model_progress(progress, "param", m, k));
+    SphereParamResult p;
+    if (given) {
+      const StretchResult st = measure_stretch(models[m], (*given)[m], options.param.stretch);
+      if (st.flipped_triangles > 0)
+        throw_invalid_input(models[m].name + ": the given sphere map folds " +
+                            std::to_string(st.flipped_triangles) +
+                            " triangles; pass an embedding (globe param / globe remesh output)");
+      p.sphere_points = (*given)[m];
+      p.stretch_efficiency = st.stretch_efficiency;
+      p.rms_stretch = st.rms_stretch;
+      p.flipped_triangles = 0;
+    } else {
+      p = parametrize_sphere(models[m], options.param, model_progress(progress, "param", m, k));
+    }
     auto& rep = result.models[m];
     rep.name = models[m].name;
     rep.vertices = models[m].n_vertices();
@@ -309,12 +343,26 @@ MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& optio
   return result;
 }
 
-MorphResult morph_geometry_images(std::span<const GeometryImageFolder> images,
-                                  std::span<const std::string> names, const MorphOptions& options) {
-  Stopwatch total;
+}  // namespace
+
+MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& options,
+                         const Progress& progress) {
+  return morph_impl(meshes, nullptr, options, progress);
+}
+
+MorphResult morph_parametrized(std::span<const Mesh> meshes,
+                               std::span<const std::vector<Vec3>> sphere_points,
+                               const MorphOptions& options, const Progress& progress) {
+  const std::vector<std::vector<Vec3>> maps(sphere_points.begin(), sphere_points.end());
+  return morph_impl(meshes, &maps, options, progress);
+}
+
+namespace {
+
+// One domain and n for every folder (and the asked ones unless the folders set them).
+void check_image_grids(std::span<const GeometryImageFolder> images,
+                       std::span<const std::string> names, const MorphOptions& options) {
   const int k = static_cast<int>(images.size());
-  if (k < 2)
-    throw_invalid_input("morph: " + std::to_string(k) + " model(s) given; a morph needs 2 or more");
   auto name_of = [&](int m) {
     return m < static_cast<int>(names.size()) ? names[m] : "model " + std::to_string(m);
   };
@@ -333,6 +381,20 @@ MorphResult morph_geometry_images(std::span<const GeometryImageFolder> images,
                         ") but --domain " + domain_name(options.domain) + " -n " +
                         std::to_string(options.n) +
                         " was asked; leave out --domain and -n, or remesh the models over those");
+}
+
+}  // namespace
+
+MorphResult morph_geometry_images(std::span<const GeometryImageFolder> images,
+                                  std::span<const std::string> names, const MorphOptions& options) {
+  Stopwatch total;
+  const int k = static_cast<int>(images.size());
+  if (k < 2)
+    throw_invalid_input("morph: " + std::to_string(k) + " model(s) given; a morph needs 2 or more");
+  auto name_of = [&](int m) {
+    return m < static_cast<int>(names.size()) ? names[m] : "model " + std::to_string(m);
+  };
+  check_image_grids(images, names, options);
   if (!options.features.empty())
     throw_invalid_input(
         "morph: --features needs the meshes (their maps are constrained here); "
@@ -448,11 +510,42 @@ MorphResult morph_files(std::span<const std::filesystem::path> inputs,
   if (folders > 0) {
     std::vector<GeometryImageFolder> images;
     std::vector<std::string> names;
+    bool have_maps = options.align != AlignMode::None;
+    std::string without;
     for (const auto& p : inputs) {
       images.push_back(read_geometry_image_folder(p));
       names.push_back(p.string());
+      std::error_code ec;
+      if (!std::filesystem::exists(p / "input.ply", ec)) {
+        have_maps = false;
+        if (without.empty()) without = p.string();
+      }
     }
-    result = morph_geometry_images(images, names, options);
+    if (have_maps) {
+      // The folders' own parametrizations (input.ply, as `globe remesh` writes it): aligned and
+      // sampled again over the folders' domain and n, so that the pixels correspond.
+      check_image_grids(images, names, options);
+      MorphOptions local = options;
+      local.domain = images[0].domain;
+      local.n = images[0].n;
+      std::vector<Mesh> meshes;
+      std::vector<std::vector<Vec3>> maps;
+      for (size_t m = 0; m < inputs.size(); ++m) {
+        ParamFile f = read_param_file(inputs[m] / "input.ply");
+        f.mesh.name = names[m];
+        meshes.push_back(std::move(f.mesh));
+        maps.push_back(std::move(f.sphere_points));
+      }
+      images.clear();
+      result = morph_parametrized(meshes, maps, local, progress);
+      for (auto& rep : result.models) rep.input = "geometry-image folder (input.ply)";
+    } else {
+      result = morph_geometry_images(images, names, options);
+      if (options.align != AlignMode::None)
+        result.notes.push_back(without +
+                               " has no input.ply (its parametrization): the geometry images are "
+                               "morphed as sampled, not aligned");
+    }
   } else {
     std::vector<Mesh> meshes;
     MorphOptions local = options;
@@ -495,7 +588,7 @@ nlohmann::json morph_report(const MorphResult& r) {
                          {{"centroid", {m.centroid.x(), m.centroid.y(), m.centroid.z()}},
                           {"scale", m.scale},
                           {"rotation", quaternion_json(m.surface_rotation)}}}};
-    if (m.input == "mesh") {
+    if (m.input != "geometry image") {
       x["stretch_efficiency_free"] = m.stretch_efficiency_free;
       x["stretch_efficiency"] = m.stretch_efficiency;
       x["stretch_ratio"] =
@@ -534,6 +627,7 @@ nlohmann::json morph_report(const MorphResult& r) {
   j["remesh_faces"] = r.morph.n_faces();
   j["colors"] = r.morph.has_colors();
   j["files"] = r.files;
+  j["notes"] = r.notes;
   j["seconds"] = {{"param", r.seconds_param},
                   {"align", r.seconds_align},
                   {"constrain", r.seconds_constrain},

@@ -6,6 +6,8 @@
 
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "globe/mesh/io.h"
 #include "globe/mesh/shapes.h"
 #include "support/fixtures.h"
@@ -64,11 +66,36 @@ TEST_F(MorphCli, FolderOfAnotherDomainOrNIsRefusedNamingBoth) {
             "morph: " + b + " is a mesh but " + ga +
                 " is a geometry-image folder; pass only meshes (parametrized and aligned here) "
                 "or only folders of `globe remesh` over one domain and n");
-  // The same folder twice morphs (frames of one shape).
-  const auto ok = test::run_cli("morph '" + ga + "' '" + ga + "' --frames 2 --strip 0 -o '" +
-                                (dir / "same").string() + "' -q");
-  EXPECT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_TRUE(std::filesystem::exists(dir / "same" / "frame_001.ply"));
+}
+
+// Folders with input.ply are morphed from their parametrizations, aligned; --no-align, or a
+// folder without input.ply, morphs the images as sampled (the latter with a note).
+TEST_F(MorphCli, FoldersAreMorphedFromTheirMapsOrAsSampled) {
+  const std::string ga = (dir / "ga").string(), gb = (dir / "gb").string();
+  for (const auto& [in, out] : {std::pair{a, ga}, std::pair{b, gb}})
+    ASSERT_EQ(test::run_cli("remesh '" + in + "' -n 8 --effort 0 -o '" + out + "' -q").exit_code,
+              0);
+  auto report = [&](const std::string& args, const std::string& name) {
+    const auto r = test::run_cli("morph '" + ga + "' '" + gb + "' --frames 2 --strip 0 " + args +
+                                 " -o '" + (dir / name).string() + "' --json -q");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out.empty() ? "{}" : r.out);
+  };
+  const auto aligned = report("", "aligned");
+  EXPECT_EQ(aligned["n"], 8);
+  EXPECT_EQ(aligned["models"][1]["input"], "geometry-image folder (input.ply)");
+  EXPECT_LE(aligned["models"][1]["alignment_residual"].get<double>(),
+            aligned["models"][1]["alignment_residual_identity"].get<double>());
+  EXPECT_TRUE(aligned["notes"].empty());
+  const auto sampled = report("--no-align", "sampled");
+  EXPECT_EQ(sampled["models"][1]["input"], "geometry image");
+  std::filesystem::remove(dir / "gb" / "input.ply");
+  const auto noted = report("", "noted");
+  EXPECT_EQ(noted["models"][1]["input"], "geometry image");
+  ASSERT_EQ(noted["notes"].size(), 1u);
+  EXPECT_EQ(noted["notes"][0], gb + " has no input.ply (its parametrization): the geometry images "
+                                    "are morphed as sampled, not aligned");
+  EXPECT_TRUE(std::filesystem::exists(dir / "noted" / "frame_001.ply"));
 }
 
 TEST_F(MorphCli, FeatureListsThatDoNotMatchAreRefusedNamingTheFile) {

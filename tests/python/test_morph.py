@@ -117,7 +117,9 @@ def test_geometry_image_folders_of_different_n_are_refused_like_the_cli(pair):
     assert str(e.value) == message
     run_cli("remesh", b, "-n", "8", "--effort", "0", "-o", d / "gb8", "-q")
     m = globe.morph([d / "ga", d / "gb8"], frames=2)
-    assert m.n == 8 and m.report["models"][1]["input"] == "geometry image"
+    assert m.n == 8 and m.report["models"][1]["input"] == "geometry-image folder (input.ply)"
+    m = globe.morph([d / "ga", d / "gb8"], frames=2, align="none")
+    assert m.report["models"][1]["input"] == "geometry image"
 
 
 def test_align_recovers_a_rotation_made_here():

@@ -62,8 +62,8 @@ struct AlignOptions {
   int samples = 4096;           ///< sphere samples of the refined residual (Fibonacci set), ≥ 16
   int search_samples = 256;     ///< samples per rotation in the global search, ≥ 16
   int search_rotations = 4096;  ///< rotations of the global search (mean spacing ~0.18 rad), ≥ 1
-  int candidates = 4;           ///< best distinct search rotations refined, ≥ 1
-  int max_iterations = 60;      ///< Levenberg–Marquardt iterations per candidate
+  int candidates = 4;       ///< best distinct search rotations refined (and the identity), ≥ 1
+  int max_iterations = 60;  ///< Levenberg–Marquardt iterations per candidate
 };
 
 struct AlignResult {

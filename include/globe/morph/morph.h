@@ -103,6 +103,7 @@ struct MorphResult {
   DomainType domain = DomainType::Octahedron;
   int n = 0;
   std::vector<std::string> files;  ///< written by morph_files, in order
+  std::vector<std::string> notes;  ///< what the inputs made the morph do differently
   double seconds_param = 0.0;
   double seconds_align = 0.0;
   double seconds_constrain = 0.0;
@@ -121,6 +122,15 @@ struct MorphResult {
 MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& options = {},
                          const Progress& progress = {});
 
+/// morph_models with the maps given (`sphere_points[m]`: #V_m unit vectors, an embedding of
+/// meshes[m], e.g. a `globe param` file or the input.ply of `globe remesh`): not parametrized
+/// again (their stretch is measured), then aligned, constrained and sampled as morph_models
+/// does. Throws what morph_models throws, and InvalidInput for a map of the wrong size, a folded
+/// map, or a face feature (give its nearest vertex).
+MorphResult morph_parametrized(std::span<const Mesh> meshes,
+                               std::span<const std::vector<Vec3>> sphere_points,
+                               const MorphOptions& options = {}, const Progress& progress = {});
+
 /// The morph of k ≥ 2 geometry images as they were sampled (no parametrization or alignment:
 /// the pixels correspond as their remeshes made them; options.normalize places them as
 /// morph_models does, without a turn). Throws globe::Error(InvalidInput) with one line naming
@@ -132,7 +142,11 @@ MorphResult morph_geometry_images(std::span<const GeometryImageFolder> images,
                                   const MorphOptions& options = {});
 
 /// Loads `inputs` — all meshes (load_pipeline_input; morph_models) or all geometry-image folders
-/// (read_geometry_image_folder; morph_geometry_images) — and writes into `out_dir` (created):
+/// of one domain and n — and writes into `out_dir` (created). Folders that all hold input.ply
+/// (`globe remesh` writes the input with its parametrization there) are morphed from those maps
+/// (morph_parametrized over the folders' domain and n: aligned, not parametrized again); else,
+/// or with AlignMode::None, their images are morphed as sampled (morph_geometry_images, with a
+/// note). Files written:
 /// frame_000.ply … (binary PLY with normals, colours when present), morph.glb, strip.png
 /// (morph_strip, unless options.strip.panels = 0) and report.json (morph_report). Every write is
 /// atomic; an empty `out_dir` writes nothing. Progress stages "param I/K …", "align I/K",
