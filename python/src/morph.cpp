@@ -24,8 +24,9 @@ inline constexpr const char* morph_doc =
 of S; the surface turned in space by Kabsch), optionally constrained by features, and sampled on
 one grid; every model is placed at the first's centroid, size and pose (normalize=True).
 
-models: meshes (globe.Mesh, (V, F) pairs or file paths) or geometry-image folders of
-  globe.remesh / `globe remesh` over one domain and n (used as sampled).
+models: meshes (globe.Mesh, (V, F) pairs or file paths), globe.Parametrization objects (their
+  maps are reused: no parametrization here), or geometry-image folders of `globe remesh` over
+  one domain and n (morphed from their input.ply maps, or as sampled with align="none").
 align: "auto" (default), "none", or a sequence of k-1 quaternions (w, x, y, z) (or one for all).
 features: None, or k lists of vertex indices (or (face, b0, b1, b2) tuples), one per model,
   corresponding item by item; or k feature-file paths.
@@ -255,8 +256,28 @@ void bind_morph(py::module_& m) {
         // All paths: exactly `globe morph` (file names in messages and the report, folders).
         bool all_paths = true;
         for (py::handle x : models) all_paths = all_paths && is_path(x);
+        bool all_maps = true;
+        for (py::handle x : models)
+          all_maps = all_maps && py::hasattr(x, "mesh") && py::hasattr(x, "sphere_points");
         MorphResult r;
-        if (all_paths) {
+        if (all_maps) {
+          // Parametrizations (globe.parametrize): their maps are reused, not made again.
+          std::vector<Mesh> meshes;
+          std::vector<std::vector<Vec3>> maps;
+          size_t i = 0;
+          for (py::handle x : models) {
+            auto [mesh, sphere] = map_arg(x, "models");
+            meshes.push_back(mesh->mesh);
+            if (meshes.back().name.empty()) meshes.back().name = "mesh " + std::to_string(i);
+            maps.push_back(std::move(sphere));
+            ++i;
+          }
+          r = run_released(progress, [&](const Progress& pr) {
+            MorphResult res = morph_parametrized(meshes, maps, o, pr);
+            if (!out_dir.empty()) write_morph_files(res, out_dir, o, pr);
+            return res;
+          });
+        } else if (all_paths) {
           std::vector<std::filesystem::path> paths;
           for (py::handle x : models) paths.emplace_back(fspath(x));
           r = run_released(progress,

@@ -122,6 +122,19 @@ def test_geometry_image_folders_of_different_n_are_refused_like_the_cli(pair):
     assert m.report["models"][1]["input"] == "geometry image"
 
 
+def test_parametrizations_are_reused():
+    pa = globe.parametrize(globe.Mesh(*bumpy(0)), effort=0)
+    pb = globe.parametrize(globe.Mesh(*bumpy(1)), effort=0)
+    m = globe.morph([pa, pb], n=8, frames=2)
+    # Model 0's map is the given one, untouched; model 1's is turned by the alignment only.
+    assert np.array_equal(m.sphere_points[0], pa.sphere_points)
+    assert m.report["models"][0]["stretch_efficiency_free"] == pytest.approx(pa.stretch_efficiency,
+                                                                            rel=1e-9)
+    assert np.allclose(np.linalg.norm(m.sphere_points[1], axis=1), 1.0)
+    assert m.report["models"][1]["alignment_residual"] <= \
+        m.report["models"][1]["alignment_residual_identity"]
+
+
 def test_align_recovers_a_rotation_made_here():
     p = globe.parametrize(globe.Mesh(*bumpy(0)), effort=0)
     S = np.asarray(p.sphere_points)
