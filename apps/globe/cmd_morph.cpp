@@ -74,7 +74,14 @@ void run_morph(const MorphArgs& a) {
   o.strip.panels = a.strip;
   o.strip.panel_size = a.strip_size;
   if (!a.strip_view.empty()) {
-    const View v = parse_view(a.strip_view);
+    View v;
+    try {
+      v = parse_view(a.strip_view);
+    } catch (const Error& e) {  // the render stage names its own flag, --view
+      std::string text = e.what();
+      if (text.rfind("--view", 0) == 0) text = "--strip-view" + text.substr(6);
+      throw_invalid_input("globe morph: " + text);
+    }
     o.strip.view.azimuth_degrees = v.azimuth_degrees;
     o.strip.view.elevation_degrees = v.elevation_degrees;
   }

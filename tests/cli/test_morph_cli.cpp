@@ -119,5 +119,13 @@ TEST_F(MorphCli, FeatureListsThatDoNotMatchAreRefusedNamingTheFile) {
             "morph: --strip 1 panels; give 0 (no strip) or at least 2");
 }
 
+TEST_F(MorphCli, StripFlagsAreCheckedBeforeAnyWork) {
+  EXPECT_EQ(error("'" + a + "' '" + b + "' --up w"),
+            "globe morph: --up 'w': use x, y, z, -x, -y or -z");
+  EXPECT_EQ(error("'" + a + "' '" + b + "' --strip-view sideways"),
+            "globe morph: --strip-view 'sideways': use front, back, left, right, top, bottom, "
+            "default or AZIMUTH,ELEVATION in degrees (elevation -90 ... 90), e.g. 30,20");
+}
+
 }  // namespace
 }  // namespace globe
