@@ -38,7 +38,32 @@ Picture morph_strip(const MorphableGeometryImage& morph, const MorphStripOptions
   o.cull_back_faces = true;  // every frame is a closed remesh
   std::vector<Picture> pictures;
   for (const Mesh& f : frames) pictures.push_back(render_mesh(f, o).picture);
-  return side_by_side(pictures, options.gap);
+  Picture strip = side_by_side(pictures, options.gap);
+  // Square panels leave empty bands above and below a long, low model: keep the rows any panel
+  // draws on, with a small border.
+  const auto bg = [&](int y, int x) {
+    for (int c = 0; c < 3; ++c)
+      if (strip.rgb[(std::size_t(y) * strip.width + x) * 3 + c] != 255) return false;
+    return true;
+  };
+  int top = strip.height, bottom = -1;
+  for (int y = 0; y < strip.height; ++y)
+    for (int x = 0; x < strip.width; ++x)
+      if (!bg(y, x)) {
+        top = std::min(top, y);
+        bottom = std::max(bottom, y);
+        break;
+      }
+  if (bottom < 0) return strip;
+  const int border = std::max(2, options.panel_size / 40);
+  top = std::max(0, top - border);
+  bottom = std::min(strip.height - 1, bottom + border);
+  Picture out;
+  out.width = strip.width;
+  out.height = bottom - top + 1;
+  out.rgb.assign(strip.rgb.begin() + std::size_t(top) * strip.width * 3,
+                 strip.rgb.begin() + std::size_t(bottom + 1) * strip.width * 3);
+  return out;
 }
 
 }  // namespace globe

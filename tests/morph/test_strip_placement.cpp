@@ -81,10 +81,13 @@ TEST(MorphStrip, PanelsShareOneCameraAndFrame) {
   so.gap = 2;
   const Picture p = morph_strip(same.morph, so);
   ASSERT_EQ(p.width, 3 * 64 + 2 * 2);
-  ASSERT_EQ(p.height, 64);
+  // Cropped to the rows the panels draw on (the bumpy shape is wider than high in this view).
+  ASSERT_GT(p.height, 16);
+  ASSERT_LE(p.height, 64);
+  ASSERT_EQ(p.rgb.size(), std::size_t(p.width) * p.height * 3);
   // One shape: every panel is the same picture, and shows the surface.
   int covered = 0;
-  for (int y = 0; y < 64; ++y)
+  for (int y = 0; y < p.height; ++y)
     for (int x = 0; x < 64; ++x)
       for (int c = 0; c < 3; ++c) {
         const auto at = [&](int panel) { return p.rgb[(y * p.width + panel * 66 + x) * 3 + c]; };
@@ -102,7 +105,7 @@ TEST(MorphStrip, PanelsShareOneCameraAndFrame) {
   const Picture q = morph_strip(morph_parametrized(pair, pair_maps, o).morph, so);
   auto coverage = [&](int panel) {
     int n = 0;
-    for (int y = 0; y < 64; ++y)
+    for (int y = 0; y < q.height; ++y)
       for (int x = 0; x < 64; ++x) n += q.rgb[(y * q.width + panel * 66 + x) * 3] != 255;
     return n;
   };

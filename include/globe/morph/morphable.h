@@ -81,7 +81,9 @@ struct MorphStripOptions {
 };
 
 /// The frames of morph_path_weights(k, options.panels) rendered left to right with one camera
-/// and one frame (the union of the frames' bounding spheres), so that sizes compare. Throws
+/// and one frame (the union of the frames' bounding spheres), so that sizes compare; rows no
+/// panel draws on are cropped (a small border kept), so the height may be below panel_size
+/// (background white: RenderOptions' default). Throws
 /// globe::Error(InvalidInput) for panels of 1 or below 0 and what render_mesh throws.
 Picture morph_strip(const MorphableGeometryImage& morph, const MorphStripOptions& options = {});
 
