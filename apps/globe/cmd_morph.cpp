@@ -96,6 +96,7 @@ void run_morph(const MorphArgs& a) {
   std::printf("morph: %d models over %s n=%d: %d vertices, %d faces -> %s\n", r.morph.n_models(),
               domain_name(r.domain).c_str(), r.n, r.morph.n_vertices(), r.morph.n_faces(),
               a.output.c_str());
+  for (const auto& note : r.notes) std::printf("  note: %s\n", note.c_str());
   for (const auto& m : r.models) {
     if (m.input == "geometry image") {
       std::printf("  %s: geometry image, placed at scale %.4g\n", m.name.c_str(), m.scale);

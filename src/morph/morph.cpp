@@ -196,6 +196,11 @@ MorphResult morph_impl(std::span<const Mesh> meshes, const std::vector<std::vect
   MorphResult result;
   result.domain = options.domain;
   result.n = options.n;
+  result.frames = options.frames;
+  result.align = options.align == AlignMode::Automatic ? "automatic"
+                 : options.align == AlignMode::None    ? "none"
+                                                       : "given";
+  result.normalized = options.normalize;
   result.models.resize(k);
   if (given) {
     if (static_cast<int>(given->size()) != k)
@@ -406,6 +411,9 @@ MorphResult morph_geometry_images(std::span<const GeometryImageFolder> images,
   MorphResult result;
   result.domain = images[0].domain;
   result.n = images[0].n;
+  result.frames = options.frames;
+  result.align = "none (geometry images)";
+  result.normalized = options.normalize;
   result.models.resize(k);
   Stopwatch clock;
   std::vector<SurfaceSamples> samples(k);
@@ -578,6 +586,9 @@ nlohmann::json morph_report(const MorphResult& r) {
   nlohmann::json j;
   j["domain"] = domain_name(r.domain);
   j["n"] = r.n;
+  j["frames"] = r.frames;
+  j["align"] = r.align;
+  j["normalize"] = r.normalized;
   j["models"] = nlohmann::json::array();
   for (const auto& m : r.models) {
     nlohmann::json x = {{"name", m.name},

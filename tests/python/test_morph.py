@@ -120,6 +120,17 @@ def test_geometry_image_folders_of_different_n_are_refused_like_the_cli(pair):
     assert m.n == 8 and m.report["models"][1]["input"] == "geometry-image folder (input.ply)"
     m = globe.morph([d / "ga", d / "gb8"], frames=2, align="none")
     assert m.report["models"][1]["input"] == "geometry image"
+    assert m.report["align"] == "none (geometry images)" and m.report["frames"] == 2
+
+
+def test_progress_names_each_model_and_can_cancel(pair):
+    d, a, b = pair
+    stages = []
+    globe.morph([a, b], progress=lambda s, f: stages.append(s), **FAST)
+    assert "param 1/2" in stages and "param 2/2" in stages and "align 1/1" in stages
+    assert stages[-1] == "sample"  # no output folder: nothing written
+    with pytest.raises(globe.Cancelled):
+        globe.morph([a, b], progress=lambda s, f: False, **FAST)
 
 
 def test_parametrizations_are_reused():

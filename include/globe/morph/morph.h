@@ -102,8 +102,11 @@ struct MorphResult {
   Mat3 orientation = Mat3::Identity();  ///< the shared D → M orientation R
   DomainType domain = DomainType::Octahedron;
   int n = 0;
-  std::vector<std::string> files;  ///< written by morph_files, in order
-  std::vector<std::string> notes;  ///< what the inputs made the morph do differently
+  std::vector<std::string> files;   ///< written by morph_files, in order
+  std::vector<std::string> notes;   ///< what the inputs made the morph do differently
+  int frames = 0;                   ///< frames along the path (MorphOptions::frames)
+  std::string align = "automatic";  ///< "automatic", "none", "given" or "none (geometry images)"
+  bool normalized = true;           ///< MorphOptions::normalize
   double seconds_param = 0.0;
   double seconds_align = 0.0;
   double seconds_constrain = 0.0;
