@@ -5,7 +5,8 @@
 // models over one domain and n (the first model's D → M orientation shared by all), every model
 // placed at the first's centroid, size and pose → a MorphableGeometryImage (morphable.h) →
 // frames, morph.glb, strip.png and report.json. Geometry-image folders (`globe remesh` output,
-// gim/folder.h) of one domain and n can be morphed as they are (morph_geometry_images).
+// gim/folder.h) of one domain and n are morphed from the maps they keep (morph_parametrized) or
+// as they were sampled (morph_geometry_images).
 #pragma once
 
 #include <filesystem>
@@ -67,7 +68,9 @@ struct MorphOptions {
 
 struct MorphModelReport {
   std::string name;
-  std::string input = "mesh";  ///< "mesh" or "geometry image" (a folder, used as sampled)
+  /// "mesh", "geometry-image folder (input.ply)" (its kept map) or "geometry image" (a folder
+  /// used as sampled: no parametrization or alignment statistics).
+  std::string input = "mesh";
   Index vertices = 0;
   Index faces = 0;
   double stretch_efficiency_free = 0.0;  ///< S → M of the unconstrained map
@@ -118,10 +121,10 @@ struct MorphResult {
 
 /// Runs the pipeline on k ≥ 2 closed genus-0 meshes (validated inputs, e.g. from
 /// load_pipeline_input). Progress stages "param I/K …", "align I/K", "constrain I/K", "sample".
-/// Throws
-/// globe::Error(InvalidInput) with one line for fewer than 2 models, bad options, feature lists
-/// that do not match (features.h), constraints that cannot be met without folding (naming the
-/// model and feature), and what parametrize_sphere throws.
+/// Throws globe::Error(InvalidInput) with one line for fewer than 2 models, bad options, feature
+/// lists that do not match (naming the list and the model: lengths, an index out of range, one
+/// vertex twice), constraints that cannot be met without folding (naming the model and
+/// feature), and what parametrize_sphere throws.
 MorphResult morph_models(std::span<const Mesh> meshes, const MorphOptions& options = {},
                          const Progress& progress = {});
 
