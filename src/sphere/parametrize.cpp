@@ -24,37 +24,6 @@
 namespace globe {
 namespace {
 
-struct Schedule {
-  int local_rounds;        // passes over the new vertex's ring after each insertion
-  double growth;           // global relaxation each time #V grew by this factor
-  int level_newton;        // all-vertex Newton steps per intermediate global relaxation (max)
-  double level_tolerance;  // ... stopped below this relative energy decrease
-  int final_newton;        // ... in the final one
-  double final_tolerance;
-  double final_threshold;  // one-vertex priority-queue pass at the end (>= 1: none)
-  double piece_chord;      // integration accuracy during optimization
-};
-
-// Every level: heal the worst spots, then projected Newton until the relative energy decrease
-// falls below the tolerance (or the step cap). Measured on bunny/cow/horse/dinosaur
-// (bench/RESULTS.md): converged intermediate levels matter more than many final steps.
-Schedule schedule_for(int effort) {
-  switch (effort) {
-    case 0:
-      return {1, 4.0, 20, 1e-3, 5, 1e-3, 1.0, 0.3};
-    case 1:
-      return {1, 4.0, 30, 1e-3, 10, 3e-4, 1.0, 0.3};
-    case 2:
-      return {1, 4.0, 30, 1e-3, 30, 2e-4, 1.0, 0.3};
-    case 3:
-      return {1, 2.0, 30, 3e-4, 60, 3e-5, 1.0, 0.2};
-    case 4:
-      return {2, 2.0, 40, 1e-4, 100, 1e-5, 1.0, 0.15};
-    default:
-      return {2, 2.0, 60, 1e-5, 200, 1e-6, 1e-5, 0.1};
-  }
-}
-
 // Faces whose energy density exceeds this multiple of the mean are healed by one-vertex moves
 // before each level's Newton steps: a few spots that insertion left nearly degenerate would
 // otherwise force every global step to backtrack (bunny: t = 1/8 instead of 1).
@@ -74,23 +43,17 @@ constexpr int kReproducibleFinalSteps = 1000;
 // ... whose steps try the exact Hessian once a step gains less than this fraction.
 constexpr double kReproducibleExactBelow = 1e-6;
 
-Schedule effective_schedule(const SphereParamOptions& options) {
-  Schedule sch = schedule_for(options.effort);
+// The effort's row (or the caller's), with `reproducible`'s final level.
+ParamSchedule effective_schedule(const SphereParamOptions& options) {
+  ParamSchedule sch = options.schedule ? *options.schedule : param_schedule(options.effort);
   if (options.reproducible) {
     // Only the final level is converged: its minimum is a continuous function of the input
     // wherever the copies reach the same basin, which the unconverged coarse levels (as the
     // effort has them) did on every model measured, while converging those too sent one cow
     // copy into another basin (docs/robustness.md, "Alternatives measured").
-    sch.final_newton = kReproducibleFinalSteps;
+    sch.final_newton_steps = kReproducibleFinalSteps;
     sch.final_tolerance = 1e-9;
   }
-  if (options.global_growth > 1.0) sch.growth = options.global_growth;
-  if (options.final_threshold > 0.0) sch.final_threshold = options.final_threshold;
-  if (options.local_rounds >= 0) sch.local_rounds = options.local_rounds;
-  if (options.level_newton_iterations >= 0) sch.level_newton = options.level_newton_iterations;
-  if (options.final_newton_iterations >= 0) sch.final_newton = options.final_newton_iterations;
-  if (options.final_tolerance > 0.0) sch.final_tolerance = options.final_tolerance;
-  if (options.level_tolerance > 0.0) sch.level_tolerance = options.level_tolerance;
   return sch;
 }
 
@@ -102,7 +65,7 @@ Schedule effective_schedule(const SphereParamOptions& options) {
 bool final_system_ahead(const Mesh& mesh, const SphereParamOptions& options) {
   if (options.effort < 0 || options.effort > 5) return false;
   const Index nv = mesh.n_vertices();
-  if (effective_schedule(options).final_newton <= 0 || nv > options.newton_max_vertices ||
+  if (effective_schedule(options).final_newton_steps <= 0 || nv > options.newton_max_vertices ||
       nv < detail::GlobalNewtonOptions{}.nested_dissection_vertices)
     return false;
   for (const Face& f : mesh.faces) {
@@ -133,6 +96,12 @@ Vec3 tangent_toward(const Vec3& s, const Vec3& q) {
 }
 
 }  // namespace
+
+ParamSchedule param_schedule(int effort) {
+  if (effort < 0 || effort >= static_cast<int>(kParamSchedules.size()))
+    throw_invalid_input("effort " + std::to_string(effort) + " is out of range; use 0..5");
+  return kParamSchedules[static_cast<std::size_t>(effort)];
+}
 
 Mat3 canonical_rotation(const Mesh& mesh, const std::vector<Vec3>& sphere_points) {
   const std::size_t nv = mesh.positions.size();
@@ -230,11 +199,18 @@ SphereParamResult parametrize_with(
     throw_invalid_input(name + ": the progressive mesh (" + std::to_string(n_total) +
                         " vertices) does not belong to this mesh (" +
                         std::to_string(mesh.n_vertices()) + " vertices)");
-  const Schedule sch = effective_schedule(options);
+  const ParamSchedule sch = effective_schedule(options);
+  if (!(sch.level_growth > 1.0) || sch.ring_passes < 0 || sch.level_newton_steps < 0 ||
+      sch.final_newton_steps < 0 || !(sch.level_tolerance >= 0.0) ||
+      !(sch.final_tolerance >= 0.0) || !(sch.final_pass_threshold > 0.0) ||
+      !(sch.max_piece_chord > 0.0))
+    throw_invalid_input(name +
+                        ": bad schedule; need level_growth > 1, passes and steps >= 0, "
+                        "tolerances >= 0, final_pass_threshold > 0 and max_piece_chord > 0");
   StretchOptions stretch = options.stretch;
   // The optimization integrates more coarsely than the final measurement (which uses
   // options.stretch as given): the difference is a few per mille on large pieces only.
-  stretch.max_piece_chord = std::max(stretch.max_piece_chord, sch.piece_chord);
+  stretch.max_piece_chord = std::max(stretch.max_piece_chord, sch.max_piece_chord);
   stretch.max_subdivision_levels = std::min(stretch.max_subdivision_levels, 3);
 
   const double area = surface_area(mesh);
@@ -275,7 +251,6 @@ SphereParamResult parametrize_with(
   prob.face_weight = weight.data();
 
   SphereParamResult r;
-  const int visit_iterations = options.newton_iterations > 0 ? options.newton_iterations : 1;
   const FaceMetric* metric_data = nullptr;
   const int threads = options.threads > 0
                           ? options.threads
@@ -367,12 +342,8 @@ SphereParamResult parametrize_with(
       go.max_iterations = newton_steps;
       go.relative_tolerance = tolerance;
       go.threads = threads;
-      go.smooth_line_search = options.smooth_line_search || options.reproducible;
-      // The chord-space projection drops each face's rotation curvature, so Newton converges
-      // only linearly; at the most thorough effort the exact 6×6 projection is kept: its last
-      // level converges to where scaled and translated copies agree to 1e-9 (the knight test in
-      // tests/holes/test_scale_invariance.cpp), the chord-space one to 1e-4 only.
-      go.chord_space_projection = options.effort < 5;
+      go.smooth_line_search = options.reproducible;
+      go.chord_space_projection = sch.chord_space_projection;
       if (options.reproducible && ref.n_vertices() == n_total) {
         // The final level's projected steps end linearly, leaving the copies' maps ~1e-5
         // apart at efficiencies equal to 1e-7. Exact-Hessian steps from a gain of 1e-6 on,
@@ -408,8 +379,8 @@ SphereParamResult parametrize_with(
     r.levels.push_back(level);
   };
 
-  global(1.0, sch.level_newton, sch.level_tolerance);
-  double next_global = 4.0 * sch.growth;
+  global(1.0, sch.level_newton_steps, sch.level_tolerance);
+  double next_global = 4.0 * sch.level_growth;
   std::vector<Index> nbrs;
   // Insertion in batches: each vsplit is applied and its new vertex placed in the kernel of its
   // ring at once (serially, cheap); the vertex visits that follow (new vertex, its ring, new
@@ -437,7 +408,7 @@ SphereParamResult parametrize_with(
   auto visit_with = [&](detail::VertexRelaxer& rx, Index v) {
     rx.gather(v, ref.vertex_faces(v), ref.faces(), pos.data(), sph.data(), weight.data(),
               metric_data);
-    const auto o = rx.optimize(sph[v], visit_iterations);
+    const auto o = rx.optimize(sph[v]);
     if (o.moved) sph[v] = o.point;
   };
   auto run_task = [&](detail::VertexRelaxer& rx, int t) {
@@ -552,7 +523,7 @@ SphereParamResult parametrize_with(
     std::sort(nbrs.begin(), nbrs.end());
     nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
     queue.push_back(vt);
-    for (int round = 0; round < sch.local_rounds; ++round) {
+    for (int round = 0; round < sch.ring_passes; ++round) {
       for (Index u : nbrs) queue.push_back(u);
       queue.push_back(vt);
     }
@@ -560,14 +531,14 @@ SphereParamResult parametrize_with(
     if (ref.n_vertices() >= next_global && ref.n_vertices() < n_total) {
       run_queue();
       batch_left = 0;
-      global(1.0, sch.level_newton, sch.level_tolerance);
-      next_global *= sch.growth;
+      global(1.0, sch.level_newton_steps, sch.level_tolerance);
+      next_global *= sch.level_growth;
     }
     if ((i & 255) == 0) report_progress(progress, "param", double(i) / double(n_splits));
   }
   run_queue();
   final_prepared = final_system();
-  global(sch.final_threshold, sch.final_newton, sch.final_tolerance);
+  global(sch.final_pass_threshold, sch.final_newton_steps, sch.final_tolerance);
   final_prepared.reset();
   report_progress(progress, "param", 1.0);
 

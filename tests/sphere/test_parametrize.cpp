@@ -162,11 +162,52 @@ TEST(Parametrize, PaperLineSearchMethodWorks) {
   const Mesh m = shapes::icosphere(2);
   SphereParamOptions o{.effort = 0};
   o.method = VertexOptimizer::PaperLineSearch;
-  o.level_newton_iterations = 0;
-  o.final_newton_iterations = 0;
+  ParamSchedule paper = param_schedule(0);
+  paper.level_newton_steps = 0;
+  paper.final_newton_steps = 0;
+  o.schedule = paper;
   const SphereParamResult r = parametrize_sphere(m, o);
   expect_embedding(m, r);
   EXPECT_GT(r.stretch_efficiency, 0.9);
+}
+
+// Each effort's row is at least as thorough as the one below it, in every field.
+TEST(Parametrize, ScheduleRowsAreOrderedByThoroughness) {
+  for (std::size_t e = 1; e < kParamSchedules.size(); ++e) {
+    const ParamSchedule& lo = kParamSchedules[e - 1];
+    const ParamSchedule& hi = kParamSchedules[e];
+    EXPECT_GE(hi.ring_passes, lo.ring_passes) << e;
+    EXPECT_LE(hi.level_growth, lo.level_growth) << e;
+    EXPECT_GE(hi.level_newton_steps, lo.level_newton_steps) << e;
+    EXPECT_LE(hi.level_tolerance, lo.level_tolerance) << e;
+    EXPECT_GE(hi.final_newton_steps, lo.final_newton_steps) << e;
+    EXPECT_LE(hi.final_tolerance, lo.final_tolerance) << e;
+    EXPECT_LE(hi.final_pass_threshold, lo.final_pass_threshold) << e;
+    EXPECT_LE(hi.max_piece_chord, lo.max_piece_chord) << e;
+    EXPECT_TRUE(lo.chord_space_projection || !hi.chord_space_projection) << e;
+  }
+  EXPECT_THROW(param_schedule(6), Error);
+  EXPECT_THROW(param_schedule(-1), Error);
+}
+
+// A schedule passed explicitly is the whole schedule: the effort's own row gives the effort's
+// map, bit for bit, and another row changes it.
+TEST(Parametrize, ExplicitScheduleReplacesTheEffortsRow) {
+  const Mesh m = shapes::icosphere(3);
+  SphereParamOptions o{.effort = 1, .threads = 1};
+  const SphereParamResult a = parametrize_sphere(m, o);
+  o.schedule = param_schedule(1);
+  o.effort = 4;  // ignored
+  const SphereParamResult b = parametrize_sphere(m, o);
+  o.schedule->final_newton_steps = 0;
+  const SphereParamResult c = parametrize_sphere(m, o);
+  ASSERT_EQ(a.sphere_points.size(), b.sphere_points.size());
+  for (std::size_t v = 0; v < a.sphere_points.size(); ++v)
+    ASSERT_EQ(a.sphere_points[v], b.sphere_points[v]) << v;
+  EXPECT_EQ(c.levels.back().newton_iterations, 0);
+  EXPECT_GT(a.levels.back().newton_iterations, 0);
+  o.schedule->level_growth = 1.0;
+  EXPECT_THROW(parametrize_sphere(m, o), Error);
 }
 
 TEST(Parametrize, RejectsBadInput) {

@@ -16,26 +16,20 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "globe/core/progress.h"
 #include "globe/mesh/mesh.h"
 #include "globe/pm/progressive_mesh.h"
 #include "globe/sphere/optimize.h"
+#include "globe/sphere/parametrize_schedule.h"
 
 namespace globe {
 
 struct SphereParamOptions {
-  /// Time/quality trade-off 0..5 (docs/sphere.md). Per level: ring passes after an insertion,
-  /// global relaxation every ×growth of #V, all-vertex Newton steps (at most, stopping when the
-  /// relative energy decrease falls below the tolerance) per relaxation / final one:
-  ///  0: 1 pass, ×4, 20 @ 1e-3 / 5 @ 1e-3, integration pieces ≤ 0.3 (StretchIntegration::
-  ///     PaperPieces only; the default exact integral has no pieces)
-  ///  1: 1 pass, ×4, 30 @ 1e-3 / 10 @ 3e-4, ≤ 0.3
-  ///  2 (default): 1 pass, ×4, 30 @ 1e-3 / 30 @ 2e-4, ≤ 0.3
-  ///  3: 1 pass, ×2, 30 @ 3e-4 / 60 @ 3e-5, ≤ 0.2
-  ///  4: 2 passes, ×2, 40 @ 1e-4 / 100 @ 1e-5, ≤ 0.15
-  ///  5: 2 passes, ×2, 60 @ 1e-5 / 200 @ 1e-6 + a final one-vertex priority-queue pass, ≤ 0.1
+  /// Time/quality trade-off 0..5: the row kParamSchedules[effort] (parametrize_schedule.h;
+  /// measured times and efficiencies per effort in docs/sphere.md).
   int effort = 2;
   /// Worker threads (0 = all cores). Results do not depend on it.
   int threads = 0;
@@ -58,35 +52,14 @@ struct SphereParamOptions {
   /// is always the plain S → M one.
   std::function<Mat3(const Vec3&)> sphere_metric = {};
 
-  // Advanced overrides of the effort schedule (0 or -1 = take the value from `effort`).
-  /// Global relaxation each time #V has grown by this factor (> 1).
-  double global_growth = 0.0;
-  /// Stop threshold (relative star-energy change) of a final one-vertex priority-queue pass
-  /// (≥ 1: no such pass).
-  double final_threshold = 0.0;
-  /// Passes over the ring of each inserted vertex.
-  int local_rounds = -1;
-  /// Newton iterations per vertex visit.
-  int newton_iterations = 0;
-  /// Projected-Newton steps (at most) on all vertices at once per intermediate global
-  /// relaxation (0 = none: the paper's one-vertex-at-a-time relaxation only).
-  int level_newton_iterations = -1;
-  /// ... in the final relaxation.
-  int final_newton_iterations = -1;
-  /// ... and its stopping tolerance on the relative energy decrease per step (0 = effort's).
-  double final_tolerance = 0.0;
-  /// The same tolerance for the intermediate relaxations (0 = effort's).
-  double level_tolerance = 0.0;
-  /// PaperPieces only (the exact integral has no plans): all-vertex Newton line searches evaluate
-  /// the integration planned at the step's start (a smooth function) instead of the adaptive
-  /// integration, whose jumps stall the steps; the plans are kept once a step gains < 1e-3. Off
-  /// by default: at the default tolerances it changes nothing measurable but the trajectory
-  /// (docs/robustness.md).
-  bool smooth_line_search = false;
+  /// Replaces the effort's row of the schedule (start from param_schedule(effort) and change
+  /// what you study; e.g. level_newton_steps = final_newton_steps = 0 with PaperLineSearch is the
+  /// paper's optimizer alone). `reproducible` still applies on top of it.
+  std::optional<ParamSchedule> schedule = std::nullopt;
   /// Issue 6's scale/position invariance (docs/robustness.md): the final level converged to its
   /// minimum — exact-Hessian Newton steps (rotations pinned) once a step gains < 1e-6, until the
-  /// Newton decrement is at the energy's rounding level (at most 1000 steps; explicit overrides
-  /// still win) — the coarser levels as the effort has them (plus the smooth line search for
+  /// Newton decrement is at the energy's rounding level (at most 1000 steps, whatever the
+  /// schedule) — the coarser levels as the effort has them (plus the smooth line search for
   /// PaperPieces). Where scaled and translated copies reach one minimum, their efficiencies
   /// agree to ~1e-11 and their remeshes' PSNR to 1e-6 dB; some models (cow, horse) have
   /// several nearby minima that the copies split between. Costs 2.5–10× the default's time.
