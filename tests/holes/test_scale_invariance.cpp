@@ -6,7 +6,7 @@
 // that, copies agree only where they reach the same minimum: the unconverged levels let
 // ulp-level differences grow until a decision (healing order, line search) flips. So the tight
 // bounds are asserted where they hold (knight at the default effort and at effort 5,
-// `reproducible` on bunny-7k and spot, continuous_line_search on bunny-7k) and loose ones
+// `reproducible` on bunny-7k and spot) and loose ones
 // elsewhere; per-model spreads are in docs/robustness.md.
 #include <gtest/gtest.h>
 
@@ -21,9 +21,6 @@
 
 namespace globe {
 namespace {
-
-// Set to false to see Bunny7kContinuousLineSearchAgreesTo1e6 fail without the option.
-constexpr bool kContinuousLineSearch = true;
 
 Mesh transformed(const Mesh& in, double scale, const Vec3& offset) {
   Mesh out = in;
@@ -160,18 +157,6 @@ TEST(ScaleInvariance, Bunny7kAndSpotReproducibleAgreeTo2e9) {
     const Mesh m = read_mesh(path);
     EXPECT_GT(expect_copies_agree(m, o, 2e-9), efficiency(m, SphereParamOptions{}.effort)) << path;
   }
-}
-
-// SphereParamOptions::continuous_line_search at the default effort: the first Newton step is
-// min(1, 0.9 × the exact longest feasible step) instead of a feasibility bisection on a 1/64 grid,
-// and a level stops only when the Newton decrement is small too. On bunny-7k the four copies
-// then agree to 4.3e-7 (measured), without it to 2.6e-6, which the 1e-6 asserted here rejects.
-// (On the knight, whose default copies agree to 2e-7, its copies now reach different minima.)
-TEST(ScaleInvariance, Bunny7kContinuousLineSearchAgreesTo1e6) {
-  GLOBE_REQUIRE_SHARED_MODELS();
-  SphereParamOptions o = one_thread(SphereParamOptions{}.effort);
-  o.continuous_line_search = kContinuousLineSearch;
-  expect_copies_agree(read_mesh(test::shared_models_dir() / "bunny-7k.obj"), o, 1e-6);
 }
 
 }  // namespace

@@ -65,16 +65,6 @@ struct SphereParamOptions {
   /// several nearby minima that the copies split between. Costs 2.5–10× the default's time.
   /// Per-model numbers: docs/robustness.md.
   bool reproducible = false;
-  /// Removes decisions of the all-vertex Newton steps that flip between scaled copies
-  /// (docs/robustness.md): the first step tried is min(1, 0.9 × the exact longest
-  /// step that keeps every triangle positive, from each face's orientation cubic) instead of
-  /// "1 if feasible, else 0.9 × a 6-step feasibility bisection" (a 1/64 grid); a level stops on
-  /// a small gain only when the Newton decrement is small too (< 2 × the tolerance; before, a
-  /// full step's small gain sufficed); the healing pass compares with the mean density taken
-  /// with every face capped at 10 × the median. Off by default: it narrows the copies' spread
-  /// on some models but not all, and costs 1e-4–4e-4 of efficiency on others
-  /// (docs/robustness.md, "Alternatives measured").
-  bool continuous_line_search = false;
   /// Levels with more vertices than this replace the all-vertex Newton steps by a one-vertex
   /// priority-queue relaxation (up to 4 visits per vertex): the sparse Cholesky grows like
   /// n^1.5 and dominates beyond ~200k vertices, while coarse-to-fine has already fixed the
