@@ -6,6 +6,7 @@
 #include <string>
 
 #include "globe/core/error.h"
+#include "globe/core/spherical.h"
 #include "globe/sphere/locate.h"
 
 namespace globe {
@@ -23,14 +24,6 @@ struct DomainMetricField::Data {
 };
 
 namespace {
-
-// Area of the spherical triangle (a, b, c) (unit vectors), signed by orientation
-// (Van Oosterom & Strackee).
-double spherical_area(const Vec3& a, const Vec3& b, const Vec3& c) {
-  const double num = a.dot(b.cross(c));
-  const double den = 1.0 + a.dot(b) + b.dot(c) + c.dot(a);
-  return 2.0 * std::atan2(num, den);
-}
 
 Mat3 project_tangent(const Mat3& T, const Vec3& s) {
   const Mat3 P = Mat3::Identity() - s * s.transpose();
@@ -83,7 +76,7 @@ DomainMetricField::DomainMetricField(const DomainMap& map,
     Q.col(0) = (L[1] - L[0]) * d->scale;
     Q.col(1) = (L[2] - L[0]) * d->scale;
     const double area_d = 0.5 * std::abs(Q.determinant());
-    const double area_s = spherical_area(a, b, c);
+    const double area_s = spherical_triangle_area(a, b, c);
     Eigen::Matrix<double, 3, 2> E;
     E.col(0) = b - a;
     E.col(1) = c - a;

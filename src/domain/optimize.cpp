@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "globe/core/error.h"
+#include "globe/core/spherical.h"
 #include "globe/core/timer.h"
 #include "globe/domain/domain_map.h"
 
@@ -28,24 +29,20 @@ struct Level {
   std::vector<std::uint8_t> fixed;
 };
 
-// Spherical area of (a, b, c) and its gradient: area = 2 atan2(N, D), N = a·(b×c),
-// D = 1 + a·b + b·c + c·a. The energy uses the spherical rather than the chord area: with the
-// chord area, large "cap" triangles look cheap and the optimizer runs into them (§3.4).
-double sph_area(const Vec3& a, const Vec3& b, const Vec3& c) {
-  return 2.0 * std::atan2(a.dot(b.cross(c)), 1.0 + a.dot(b) + b.dot(c) + c.dot(a));
-}
-
+// The energy uses the spherical rather than the chord area (spherical_triangle_area = 2 atan2(N,
+// D), N = a·(b×c), D = 1 + a·b + b·c + c·a; its gradient below): with the chord area, large "cap"
+// triangles look cheap and the optimizer runs into them (§3.4).
 double tri_energy(const TriMetric& m, const Vec3& s0, const Vec3& s1, const Vec3& s2) {
   Vec3 f1 = s1 - s0, f2 = s2 - s0;
   double S = m.w00 * f1.squaredNorm() + 2 * m.w01 * f1.dot(f2) + m.w11 * f2.squaredNorm();
-  return 0.5 * S * sph_area(s0, s1, s2);
+  return 0.5 * S * spherical_triangle_area(s0, s1, s2);
 }
 
 // Gradient of tri_energy with respect to corner `k` (0, 1, 2).
 Vec3 tri_gradient(const TriMetric& m, const Vec3& s0, const Vec3& s1, const Vec3& s2, int k) {
   Vec3 f1 = s1 - s0, f2 = s2 - s0;
   double S = m.w00 * f1.squaredNorm() + 2 * m.w01 * f1.dot(f2) + m.w11 * f2.squaredNorm();
-  double A = sph_area(s0, s1, s2);
+  double A = spherical_triangle_area(s0, s1, s2);
   Vec3 dS1 = 2 * (m.w00 * f1 + m.w01 * f2), dS2 = 2 * (m.w01 * f1 + m.w11 * f2);
   double N = s0.dot(s1.cross(s2)), D = 1.0 + s0.dot(s1) + s1.dot(s2) + s2.dot(s0);
   double k2 = 2.0 / (N * N + D * D);

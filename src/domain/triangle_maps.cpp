@@ -226,7 +226,7 @@ std::string triangle_map_name(TriangleMap map) {
 }
 
 Vec3 slerp(const Vec3& A, const Vec3& B, double t) {
-  double theta = std::atan2(A.cross(B).norm(), A.dot(B));
+  double theta = arc_length(A, B);
   if (theta < 1e-12) return ((1 - t) * A + t * B).normalized();
   double s = std::sin(theta);
   return (std::sin((1 - t) * theta) / s) * A + (std::sin(t * theta) / s) * B;

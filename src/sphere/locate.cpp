@@ -5,6 +5,7 @@
 #include <string>
 
 #include "globe/core/error.h"
+#include "globe/core/spherical.h"
 
 namespace globe {
 namespace {
@@ -31,10 +32,6 @@ Vec3 face_normal(int k) {
   Vec3 n = Vec3::Zero();
   n[k / 2] = (k % 2) ? -1.0 : 1.0;
   return n;
-}
-
-double angle_between(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
 }  // namespace
@@ -75,13 +72,12 @@ SphereLocator::SphereLocator(std::span<const Vec3> sphere_points, std::span<cons
     Vec3 centre = Vec3::UnitX();
     if (sum.norm() > 1e-6) {
       centre = sum.normalized();
-      radius =
-          std::max({angle_between(centre, a), angle_between(centre, b), angle_between(centre, c)});
+      radius = std::max({arc_length(centre, a), arc_length(centre, b), arc_length(centre, c)});
     }
     const bool huge = radius > 80.0 * kPi / 180.0;
     for (int k = 0; k < 6; ++k) {
       const Vec3 n = face_normal(k);
-      if (!huge && angle_between(centre, n) > radius + kFaceCapAngle + 1e-6) continue;
+      if (!huge && arc_length(centre, n) > radius + kFaceCapAngle + 1e-6) continue;
       const int axis = k / 2;
       const double sgn = (k % 2) ? -1.0 : 1.0;
       int i0 = 0, i1 = g - 1, j0 = 0, j1 = g - 1;

@@ -348,19 +348,6 @@ FaceStretchPlan plan_face_stretch(const MeshTriangleData& m, const Vec3& a, cons
 
 }  // namespace detail
 
-double spherical_triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) {
-  const double det = det3(a, b, c);
-  const double denom = 1.0 + a.dot(b) + b.dot(c) + c.dot(a);
-  return 2.0 * std::atan2(det, denom);
-}
-
-bool is_positive_spherical_triangle(const Vec3& a, const Vec3& b, const Vec3& c,
-                                    double relative_tolerance) {
-  const double det = det3(a, b, c);
-  const double c2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-  return det > relative_tolerance * c2 && det > 0.0;
-}
-
 std::vector<double> stretch_face_weights(const Mesh& mesh, const StretchOptions& options) {
   std::vector<double> w(mesh.faces.size(), 1.0);
   if (!mesh.hole_faces.empty()) {

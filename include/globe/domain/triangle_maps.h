@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "globe/core/spherical.h"  // spherical_triangle_area
 #include "globe/core/types.h"
 #include "globe/sphere/stretch.h"
 
@@ -39,16 +40,12 @@ std::string triangle_map_name(TriangleMap map);
 Vec3 triangle_map_forward(TriangleMap map, const Vec3& A, const Vec3& B, const Vec3& C,
                           const Vec3& bary);
 
+/// slerp(A, B, t): the point on the great arc A→B with arclen(A, P) = t · arclen(A, B).
+Vec3 slerp(const Vec3& A, const Vec3& B, double t);
+
 /// Inverse map: unit vector P inside (or on) the spherical triangle → barycentric (α, β, γ) with
 /// forward(inverse(P)) = P to ~1e-13. Points slightly outside get slightly negative coordinates.
 Vec3 triangle_map_inverse(TriangleMap map, const Vec3& A, const Vec3& B, const Vec3& C,
                           const Vec3& P);
-
-/// slerp(A, B, t): the point on the great arc A→B with arclen(A, P) = t · arclen(A, B).
-Vec3 slerp(const Vec3& A, const Vec3& B, double t);
-
-/// Area of the spherical triangle with unit corners A, B, C (signed: > 0 when CCW seen from
-/// outside).
-double spherical_triangle_area(const Vec3& A, const Vec3& B, const Vec3& C);
 
 }  // namespace globe

@@ -14,6 +14,7 @@
 #include <span>
 #include <vector>
 
+#include "globe/core/spherical.h"  // spherical_triangle_area, is_positive_spherical_triangle
 #include "globe/core/types.h"
 #include "globe/mesh/holes.h"
 #include "globe/mesh/mesh.h"
@@ -100,15 +101,6 @@ struct FaceStretch {
 FaceStretch face_stretch(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& a,
                          const Vec3& b, const Vec3& c, const StretchOptions& options = {},
                          const FaceMetric* metric = nullptr);
-
-/// Area of the spherical triangle (a, b, c) of unit vectors (signed: negative if clockwise seen
-/// from outside), by the formula of Van Oosterom & Strackee.
-double spherical_triangle_area(const Vec3& a, const Vec3& b, const Vec3& c);
-
-/// det[a, b, c] > tolerance · (longest chord)²: the spherical triangle is positively oriented and
-/// not degenerate relative to its size. Used on every accepted move of the optimizer.
-bool is_positive_spherical_triangle(const Vec3& a, const Vec3& b, const Vec3& c,
-                                    double relative_tolerance = 1e-12);
 
 /// #F energy weights: 1, or options.hole_face_weight for faces flagged in mesh.hole_faces.
 std::vector<double> stretch_face_weights(const Mesh& mesh, const StretchOptions& options = {});
