@@ -1,9 +1,10 @@
 // Stretch-optimized D → S maps (§4.2). A focused version of the §3.5 optimizer for the D → S
 // direction integrated over the sphere: per triangle E_t = ½|J_t|²_F A_S(t), with J_t the
 // planar-approximation Jacobian from the domain layout to the chord triangle. Vertices move one at
-// a time along their projected negative gradient with an adaptive step, and a move is accepted
-// only if it lowers the local energy and keeps every incident spherical triangle positively
-// oriented (the new position lies in the kernel of the 1-ring), so the map stays an embedding.
+// a time by the shared embedding-preserving vertex optimizer (sphere/detail/relax_moves.h; its
+// gradient move: along the projected negative gradient with an adaptive step per vertex), which
+// accepts a move only if it lowers the star's energy and keeps every incident spherical triangle
+// positively oriented, so the map stays an embedding.
 // Coarse to fine: optimize at n0, evaluate that map on the 2·n0-tessellation, optimize, ...
 #include <Eigen/Dense>
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include "globe/core/spherical.h"
 #include "globe/core/timer.h"
 #include "globe/domain/domain_map.h"
+#include "sphere/detail/relax_moves.h"
 
 namespace globe {
 
@@ -84,20 +86,49 @@ Level make_level(const DomainTessellation& tess) {
   return L;
 }
 
-// Local energy of vertex v at position p (its incident triangles); +inf if one is not positive.
-double local_energy(const Level& L, const std::vector<Vec3>& S, Index v, const Vec3& p) {
-  double e = 0;
-  for (Index k = L.vt_offset[v]; k < L.vt_offset[v + 1]; ++k) {
-    Index t = L.vt[k];
-    const Face& f = L.tess->triangles[t];
-    const Vec3& a = f[0] == v ? p : S[f[0]];
-    const Vec3& b = f[1] == v ? p : S[f[1]];
-    const Vec3& c = f[2] == v ? p : S[f[2]];
-    if (a.dot(b.cross(c)) <= 1e-14 * (b - a).squaredNorm()) return HUGE_VAL;
-    e += tri_energy(L.metric[t], a, b, c);
+// The star of one domain vertex for the shared vertex optimizer (sphere/detail/relax_moves.h):
+// its incident triangles, corners in the triangle's own order (the layout metric depends on it).
+class DomainStar {
+ public:
+  DomainStar(const Level& L, const std::vector<Vec3>& S, Index v) : L_(L), S_(S), v_(v) {}
+
+  bool empty() const { return L_.vt_offset[v_] == L_.vt_offset[v_ + 1]; }
+  double energy(const Vec3& p) const {
+    double e = 0;
+    for (Index k = L_.vt_offset[v_]; k < L_.vt_offset[v_ + 1]; ++k) {
+      const Index t = L_.vt[k];
+      const Face& f = L_.tess->triangles[t];
+      e += tri_energy(L_.metric[t], corner(f[0], p), corner(f[1], p), corner(f[2], p));
+    }
+    return e;
   }
-  return e;
-}
+  bool feasible(const Vec3& p) const {
+    for (Index k = L_.vt_offset[v_]; k < L_.vt_offset[v_ + 1]; ++k) {
+      const Face& f = L_.tess->triangles[L_.vt[k]];
+      if (!is_positive_spherical_triangle(corner(f[0], p), corner(f[1], p), corner(f[2], p)))
+        return false;
+    }
+    return true;
+  }
+  /// The energy's gradient at the vertex's current point.
+  Vec3 gradient() const {
+    Vec3 g = Vec3::Zero();
+    for (Index k = L_.vt_offset[v_]; k < L_.vt_offset[v_ + 1]; ++k) {
+      const Index t = L_.vt[k];
+      const Face& f = L_.tess->triangles[t];
+      const int c = f[0] == v_ ? 0 : f[1] == v_ ? 1 : 2;
+      g += tri_gradient(L_.metric[t], S_[f[0]], S_[f[1]], S_[f[2]], c);
+    }
+    return g;
+  }
+
+ private:
+  const Vec3& corner(Index u, const Vec3& p) const { return u == v_ ? p : S_[u]; }
+
+  const Level& L_;
+  const std::vector<Vec3>& S_;
+  Index v_;
+};
 
 double total_energy(const Level& L, const std::vector<Vec3>& S) {
   double e = 0;
@@ -118,31 +149,11 @@ int optimize_level(const Level& L, std::vector<Vec3>& S, int max_sweeps, double 
     double decrease = 0;
     for (Index v = 0; v < nv; ++v) {
       if (L.fixed[v]) continue;
-      Vec3 g = Vec3::Zero();
-      for (Index k = L.vt_offset[v]; k < L.vt_offset[v + 1]; ++k) {
-        Index t = L.vt[k];
-        const Face& f = L.tess->triangles[t];
-        int c = f[0] == v ? 0 : f[1] == v ? 1 : 2;
-        g += tri_gradient(L.metric[t], S[f[0]], S[f[1]], S[f[2]], c);
-      }
-      const Vec3 p = S[v];
-      g -= g.dot(p) * p;
-      double gn = g.norm();
-      if (gn < 1e-300) continue;
-      Vec3 dir = -g / gn;
-      double e0 = local_energy(L, S, v, p);
-      for (int attempt = 0; attempt < 5; ++attempt) {
-        Vec3 q = (p + step[v] * dir).normalized();
-        double e1 = local_energy(L, S, v, q);
-        if (e1 < e0) {
-          S[v] = q;
-          decrease += e0 - e1;
-          step[v] *= 1.3;
-          break;
-        }
-        step[v] *= 0.4;
-      }
-      step[v] = std::max(step[v], 1e-12);
+      const DomainStar star(L, S, v);
+      const detail::MoveOutcome o = detail::gradient_move(star, S[v], star.gradient(), step[v]);
+      if (!o.moved) continue;
+      S[v] = o.point;
+      decrease += o.energy_before - o.energy_after;
     }
     e -= decrease;
     if (progress && sweeps % 10 == 0)

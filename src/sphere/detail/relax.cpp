@@ -1,5 +1,4 @@
 #include "sphere/detail/relax.h"
-#include "sphere/detail/tangent_basis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -48,162 +47,16 @@ double VertexRelaxer::local_scale(const Vec3& p) const {
 
 VertexRelaxer::Outcome VertexRelaxer::optimize(const Vec3& p, int iterations) {
   if (method_ == VertexOptimizer::PaperLineSearch) {
-    Outcome o = line_search(p);
+    Outcome o = line_search_move(*this, p, directions_, rng_);
     for (int i = 1; i < iterations; ++i) {
-      Outcome n = line_search(o.point);
+      Outcome n = line_search_move(*this, o.point, directions_, rng_);
       o.energy_after = n.energy_after;
       o.point = n.point;
       o.moved = o.moved || n.moved;
     }
     return o;
   }
-  return newton(p, iterations);
-}
-
-VertexRelaxer::Outcome VertexRelaxer::newton(const Vec3& p, int iterations) {
-  const double e0 = energy(p);
-  Outcome out{p, e0, e0, false};
-  if (!std::isfinite(e0) || star_.empty()) return out;
-  Vec3 cur = p;
-  double ecur = e0;
-  for (int it = 0; it < iterations; ++it) {
-    const double r = local_scale(cur);
-    Vec3 u, w;
-    tangent_basis(cur, u, w);
-    auto at = [&](double x, double y) { return (cur + x * u + y * w).normalized(); };
-    double h = 1e-4 * r;
-    double fxp = 0, fxm = 0, fyp = 0, fym = 0, fxy = 0;
-    bool ok = false;
-    for (int attempt = 0; attempt < 3 && !ok; ++attempt, h *= 0.05) {
-      fxp = energy(at(h, 0));
-      fxm = energy(at(-h, 0));
-      fyp = energy(at(0, h));
-      fym = energy(at(0, -h));
-      fxy = energy(at(h, h));
-      ok = std::isfinite(fxp) && std::isfinite(fxm) && std::isfinite(fyp) && std::isfinite(fym) &&
-           std::isfinite(fxy);
-    }
-    if (!ok) break;
-    h /= 0.05;
-    const double gx = (fxp - fxm) / (2 * h), gy = (fyp - fym) / (2 * h);
-    double hxx = (fxp - 2 * ecur + fxm) / (h * h);
-    double hyy = (fyp - 2 * ecur + fym) / (h * h);
-    const double hxy = (fxy - fxp - fyp + ecur) / (h * h);
-    // Make the Hessian positive definite (Levenberg shift) so the step is a descent direction.
-    const double tr = hxx + hyy;
-    const double det = hxx * hyy - hxy * hxy;
-    const double disc = std::sqrt(std::max(0.25 * tr * tr - det, 0.0));
-    const double lmin = 0.5 * tr - disc;
-    const double lmax = 0.5 * tr + disc;
-    const double floor = 1e-6 * std::max(std::abs(lmax), 1e-300);
-    if (lmin < floor) {
-      const double shift = floor - lmin + 1e-3 * std::abs(lmax);
-      hxx += shift;
-      hyy += shift;
-    }
-    const double d2 = hxx * hyy - hxy * hxy;
-    if (!(d2 > 0.0)) break;
-    double dx = -(hyy * gx - hxy * gy) / d2;
-    double dy = -(-hxy * gx + hxx * gy) / d2;
-    const double len = std::hypot(dx, dy);
-    if (!(len > 0.0) || !std::isfinite(len)) break;
-    const double cap = 0.5 * r;
-    if (len > cap) {
-      dx *= cap / len;
-      dy *= cap / len;
-    }
-    bool accepted = false;
-    double t = 1.0;
-    for (int ls = 0; ls < 14; ++ls, t *= 0.5) {
-      const Vec3 cand = at(t * dx, t * dy);
-      if (!feasible(cand)) continue;
-      const double ec = energy(cand);
-      if (ec < ecur) {
-        cur = cand;
-        ecur = ec;
-        accepted = true;
-        break;
-      }
-    }
-    if (!accepted) break;
-    out.moved = true;
-  }
-  out.point = cur;
-  out.energy_after = ecur;
-  return out;
-}
-
-VertexRelaxer::Outcome VertexRelaxer::line_search(const Vec3& p) {
-  const double e0 = energy(p);
-  Outcome out{p, e0, e0, false};
-  if (!std::isfinite(e0) || star_.empty()) return out;
-  Vec3 cur = p;
-  double ecur = e0;
-  std::uniform_real_distribution<double> angle(0.0, 2.0 * kPi);
-  for (int d = 0; d < directions_; ++d) {
-    Vec3 u, w;
-    tangent_basis(cur, u, w);
-    const double th = angle(rng_);
-    Vec3 dir = std::cos(th) * u + std::sin(th) * w;
-    const double r = local_scale(cur);
-    auto f = [&](double s) {
-      const Vec3 q = (cur + s * dir).normalized();
-      return feasible(q) ? energy(q) : kInf;
-    };
-    double best_s = 0.0, best_f = ecur;
-    auto consider = [&](double s, double fs) {
-      if (fs < best_f) {
-        best_f = fs;
-        best_s = s;
-      }
-    };
-    double s = 0.05 * r;
-    double f1 = f(s);
-    double fa, fb, fc, a, b, c;
-    // Downhill direction: +dir if the first step decreases, else -dir if that does; otherwise
-    // the current point already brackets a minimum on [-s, s].
-    double f_down = f1, fm = kInf;
-    if (!(f1 < ecur)) {
-      fm = f(-s);
-      if (fm < ecur) {
-        dir = -dir;
-        f_down = fm;
-      }
-    }
-    if (f_down < ecur) {
-      a = 0, fa = ecur, b = s, fb = f_down;
-      c = 2 * s;
-      fc = f(c);
-      for (int k = 0; k < 20 && fc < fb; ++k) {
-        a = b, fa = fb, b = c, fb = fc;
-        c = b + 1.618 * (b - a);
-        fc = f(c);
-      }
-    } else {
-      a = -s, fa = fm, b = 0, fb = ecur, c = s, fc = f1;
-    }
-    consider(b, fb);
-    consider(c, fc);
-    if (std::isfinite(fa) && std::isfinite(fc)) {
-      const double num = (b - a) * (b - a) * (fb - fc) - (b - c) * (b - c) * (fb - fa);
-      const double den = (b - a) * (fb - fc) - (b - c) * (fb - fa);
-      if (den != 0.0) {
-        const double x = b - 0.5 * num / den;
-        if (x > std::min(a, c) && x < std::max(a, c)) consider(x, f(x));
-      }
-    } else if (!std::isfinite(fc)) {
-      const double x = 0.5 * (b + c);
-      consider(x, f(x));
-    }
-    if (best_s != 0.0 && best_f < ecur) {
-      cur = (cur + best_s * dir).normalized();
-      ecur = best_f;
-      out.moved = true;
-    }
-  }
-  out.point = cur;
-  out.energy_after = ecur;
-  return out;
+  return newton_move(*this, p, iterations);
 }
 
 Vec3 kernel_point(const VertexRelaxer& star, const Vec3& hint, const Vec3& hint_direction) {

@@ -1,7 +1,8 @@
-// Internal: one-vertex stretch minimization inside the kernel of its 1-ring, shared by
-// optimize_sphere_map and parametrize_sphere. A "star" is gathered per visit into small flat arrays
-// (mesh corners in the face's CCW order starting at the vertex, the two other sphere points, the
-// face weight), so the hot loop never touches the global adjacency.
+// Internal: one-vertex stretch minimization inside the kernel of its 1-ring (the stretch star of
+// relax_moves.h's optimizer), shared by optimize_sphere_map and parametrize_sphere. A "star" is
+// gathered per visit into small flat arrays (mesh corners in the face's CCW order starting at the
+// vertex, the two other sphere points, the face weight), so the hot loop never touches the global
+// adjacency.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +13,7 @@
 
 #include "globe/core/types.h"
 #include "globe/sphere/optimize.h"
+#include "sphere/detail/relax_moves.h"
 #include "sphere/detail/stretch_plan.h"
 
 namespace globe::detail {
@@ -41,23 +43,18 @@ class VertexRelaxer {
   double energy(const Vec3& p) const;
   /// All star triangles positive (det > tol · chord²) with the vertex at p.
   bool feasible(const Vec3& p) const;
+  /// Distance from p to the nearest ring vertex.
+  double local_scale(const Vec3& p) const;
+  bool empty() const { return star_.empty(); }
 
-  struct Outcome {
-    Vec3 point;            // new position (== old if not moved)
-    double energy_before;  // star energy before
-    double energy_after;   // star energy after
-    bool moved;
-  };
-  /// One optimization of the gathered vertex from its current point p.
+  using Outcome = MoveOutcome;
+  /// One optimization of the gathered vertex from its current point p (relax_moves.h: Newton
+  /// moves, or the paper's line search).
   Outcome optimize(const Vec3& p, int iterations = 1);
 
   std::span<const StarFace> star() const { return star_; }
 
  private:
-  Outcome newton(const Vec3& p, int iterations);
-  Outcome line_search(const Vec3& p);
-  double local_scale(const Vec3& p) const;
-
   StretchOptions stretch_;
   VertexOptimizer method_;
   int directions_;
