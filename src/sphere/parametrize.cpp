@@ -22,12 +22,15 @@ namespace globe {
 namespace {
 
 // Insertion batches: #V / kBatchDivisor vsplits (at least 1, at most kMaxBatch) are applied
-// before their queued vertex visits run (see the insertion loop).
+// before their queued vertex visits run: enough tasks per batch for parallel rounds, few enough
+// that a new vertex is rarely placed beside a not yet optimized one (docs/sphere.md, "Batches").
 constexpr std::size_t kBatchDivisor = 64;
 constexpr std::size_t kMaxBatch = 1024;
+// Progress is reported every this many vsplits (often enough for a smooth bar, rarely enough to
+// cost nothing).
+constexpr std::size_t kProgressEvery = 256;
 // SphereParamOptions::reproducible: Newton steps (at most) of the final level, converged to its
-// minimum (dinosaur-4k takes 140-190 in all; with projected steps alone 450-540, and a cap of 300
-// left its copies 3e-5 apart).
+// minimum: a cap the convergence reaches first on every model measured (docs/robustness.md).
 constexpr int kReproducibleFinalSteps = 1000;
 // ... and stopped below this relative decrease (in practice by the decrement: the polish).
 constexpr double kReproducibleFinalTolerance = 1e-9;
@@ -50,9 +53,9 @@ ParamSchedule effective_schedule(const SphereParamOptions& options) {
 }
 
 // The final level has the input's topology, so its Newton system (nested-dissection order,
-// pattern, symbolic factorization: igea 1.3 s, all serial) can be set up from the input mesh
-// before the map exists — while the progressive mesh, which is serial, is built on the other
-// core. Only when the final level takes Newton steps on a system large enough for the
+// pattern, symbolic factorization: all serial, seconds on large meshes) can be set up from the
+// input mesh before the map exists — while the progressive mesh, which is serial, is built on the
+// other core. Only when the final level takes Newton steps on a system large enough for the
 // nested-dissection order (smaller ones are cheap to set up, and keep their AMD order).
 bool final_system_ahead(const Mesh& mesh, const SphereParamOptions& options) {
   if (options.effort < 0 || options.effort > 5) return false;
@@ -211,7 +214,7 @@ void run_levels(detail::ParamState& st, const Progress& progress,
   const Index n_total = st.pm.n_vertices();
   const detail::LevelRelaxation level{sch.level_newton_steps, sch.level_tolerance, 1.0};
   detail::relax_level(st, level, nullptr);
-  double next_level = 4.0 * sch.level_growth;
+  double next_level = static_cast<double>(detail::kBaseVertices) * sch.level_growth;
   detail::VisitScheduler visits(st);
   std::size_t batch_left = 0;
   const std::size_t n_splits = st.pm.vsplits.size();
@@ -231,7 +234,7 @@ void run_levels(detail::ParamState& st, const Progress& progress,
       detail::relax_level(st, level, nullptr);
       next_level *= sch.level_growth;
     }
-    if ((i & 255) == 0) report_progress(progress, "param", double(i) / double(n_splits));
+    if (i % kProgressEvery == 0) report_progress(progress, "param", double(i) / double(n_splits));
   }
   visits.run(st);
   detail::PreparedNewtonSystemPtr prepared = final_system();
@@ -250,7 +253,8 @@ void check_param_input(const Mesh& mesh, const ProgressiveMesh& pm,
                         ": parametrize_sphere optimizes S -> M stretch; set "
                         "stretch.direction = SphereToSurface");
   const Index n_total = pm.n_vertices();
-  if (n_total != mesh.n_vertices() || pm.n_faces() != mesh.n_faces() || pm.n_base_vertices() != 4)
+  if (n_total != mesh.n_vertices() || pm.n_faces() != mesh.n_faces() ||
+      pm.n_base_vertices() != detail::kBaseVertices)
     throw_invalid_input(name + ": the progressive mesh (" + std::to_string(n_total) +
                         " vertices) does not belong to this mesh (" +
                         std::to_string(mesh.n_vertices()) + " vertices)");

@@ -6,7 +6,7 @@
 //     polygon, then optimize it and its ring (optimize.h: every move stays in the 1-ring kernel;
 //     the optimizations of a batch of vsplits run at the batch's end, independent ones in
 //     parallel, with the result of running them in order);
-//     each time #V grew by `global_growth` (and at the end): heal the worst spots with one-vertex
+//     each time #V grew by `level_growth` (and at the end): heal the worst spots with one-vertex
 //     moves, then projected-Newton steps on all vertices until the energy stops decreasing (new,
 //     not in the paper; docs/sphere.md)
 //   rotate to the canonical orientation
@@ -61,9 +61,9 @@ struct SphereParamOptions {
   /// Newton decrement is at the energy's rounding level (at most 1000 steps, whatever the
   /// schedule) — the coarser levels as the effort has them (plus the smooth line search for
   /// PaperPieces). Where scaled and translated copies reach one minimum, their efficiencies
-  /// agree to ~1e-11 and their remeshes' PSNR to 1e-6 dB; some models (cow, horse) have
-  /// several nearby minima that the copies split between. Costs 2.5–10× the default's time.
-  /// Per-model numbers: docs/robustness.md.
+  /// agree to ~1e-11 and their remeshes' PSNR to 1e-6 dB; some models have several nearby
+  /// minima that the copies split between. Costs several times the default's time. Per-model
+  /// numbers: docs/robustness.md.
   bool reproducible = false;
   /// Levels with more vertices than this replace the all-vertex Newton steps by a one-vertex
   /// priority-queue relaxation (up to 4 visits per vertex): the sparse Cholesky grows like

@@ -31,8 +31,8 @@ VisitScheduler::VisitScheduler(const ParamState& st)
   if (st.threads > 1 && st.options.method == VertexOptimizer::Newton) {
     arena_.emplace(st.threads);
     for (int w = 0; w < st.threads + 1; ++w)
-      worker_relaxers_.push_back(
-          std::make_unique<VertexRelaxer>(st.stretch, st.options.method, 4, st.options.seed));
+      worker_relaxers_.push_back(std::make_unique<VertexRelaxer>(
+          st.stretch, st.options.method, kPaperLineSearchDirections, st.options.seed));
   }
 }
 

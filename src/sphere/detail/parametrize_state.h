@@ -12,6 +12,12 @@
 
 namespace globe::detail {
 
+/// Random directions per visit of VertexOptimizer::PaperLineSearch (the paper's optimizer; as
+/// SphereOptimizeOptions::line_search_directions' default).
+constexpr int kPaperLineSearchDirections = 4;
+/// The progressive mesh's base is a tetrahedron (build_progressive_mesh ends there).
+constexpr Index kBaseVertices = 4;
+
 struct ParamState {
   /// Sets up the arrays of `pm` (positions scaled so that A_M = 4π) and maps the base
   /// tetrahedron onto the regular one. `stretch` is the optimization's metric.

@@ -9,6 +9,17 @@ namespace globe::detail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// kernel_point: the ring's centroid is unusable below this norm (a ring around a great circle).
+constexpr double kMinCentroidNorm = 1e-12;
+// ... ring vertices closer than this (squared) to the hint are the hint itself (its edge's end).
+constexpr double kSameSquaredDistance = 1e-24;
+// The first step from the hint is half the distance to the nearest other ring vertex (or this
+// without one), halved up to kHintSteps times (2^-80: below any double's resolution of a unit
+// vector) until inside the kernel.
+constexpr double kDefaultHintStep = 0.1;
+constexpr int kHintSteps = 80;
+// Bisections of the arc from that point toward the centroid (2^-40 of the arc).
+constexpr int kArcBisections = 40;
 
 }  // namespace
 
@@ -63,7 +74,7 @@ Vec3 kernel_point(const VertexRelaxer& star, const Vec3& hint, const Vec3& hint_
   auto feasible = [&](const Vec3& p) { return star.feasible(p); };
   Vec3 c = Vec3::Zero();
   for (const StarFace& f : star.star()) c += f.sb;
-  const bool has_c = c.norm() > 1e-12;
+  const bool has_c = c.norm() > kMinCentroidNorm;
   if (has_c) {
     c.normalize();
     if (feasible(c)) return c;
@@ -72,12 +83,12 @@ Vec3 kernel_point(const VertexRelaxer& star, const Vec3& hint, const Vec3& hint_
   double r2 = kInf;
   for (const StarFace& f : star.star()) {
     const double d2 = (f.sb - hint).squaredNorm();
-    if (d2 > 1e-24) r2 = std::min(r2, d2);
+    if (d2 > kSameSquaredDistance) r2 = std::min(r2, d2);
   }
-  double eta = std::isfinite(r2) ? 0.5 * std::sqrt(r2) : 0.1;
+  double eta = std::isfinite(r2) ? 0.5 * std::sqrt(r2) : kDefaultHintStep;
   Vec3 f = Vec3::Zero();
   bool found = false;
-  for (int i = 0; i < 80 && !found; ++i, eta *= 0.5) {
+  for (int i = 0; i < kHintSteps && !found; ++i, eta *= 0.5) {
     f = (hint + eta * hint_direction).normalized();
     found = feasible(f);
   }
@@ -85,7 +96,7 @@ Vec3 kernel_point(const VertexRelaxer& star, const Vec3& hint, const Vec3& hint_
   if (!has_c) return f;
   // The kernel is convex: the feasible part of the arc f → c is an interval starting at f.
   double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < kArcBisections; ++i) {
     const double mid = 0.5 * (lo + hi);
     if (feasible(((1 - mid) * f + mid * c).normalized()))
       lo = mid;
