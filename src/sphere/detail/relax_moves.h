@@ -16,7 +16,7 @@
 #include <random>
 
 #include "globe/core/types.h"
-#include "sphere/detail/tangent_basis.h"
+#include "tangent_basis.h"  // same directory: the tests include this header by path
 
 namespace globe::detail {
 
