@@ -37,8 +37,8 @@ foreach(dir ${GLOBE_TEST_STAGES})
   if(stage STREQUAL "robustness")
     target_compile_definitions(test_${stage} PRIVATE GLOBE_CLI="$<TARGET_FILE:globe_cli>"
       GLOBE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  elseif(stage STREQUAL "morph")
-    # reads morph.glb back with tinygltf
+  elseif(stage STREQUAL "morph" OR stage STREQUAL "format_cli")
+    # reads morph.glb / the --format glb files back with tinygltf
     target_link_libraries(test_${stage} PRIVATE TinyGLTF::TinyGLTF)
   elseif(stage STREQUAL "mesh")
     target_compile_definitions(test_${stage} PRIVATE GLOBE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

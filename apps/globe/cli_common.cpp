@@ -1,5 +1,7 @@
 #include "cli_common.h"
 
+#include "globe/core/error.h"
+
 #include <unistd.h>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +14,24 @@ namespace globe::cli {
 void add_common_flags(CLI::App* sub, CommonFlags& flags) {
   sub->add_flag("--json", flags.json, "Print a machine-readable JSON report on stdout");
   sub->add_flag("-q,--quiet", flags.quiet, "No progress output on stderr");
+}
+
+void add_mesh_format_flag(CLI::App* sub, std::string& format, const std::string& help) {
+  sub->add_option("--format", format, help)->type_name("ply|obj|off|stl|glb");
+}
+
+MeshFormat mesh_format_flag(const std::string& value) {
+  if (value.empty()) return MeshFormat::Auto;
+  try {
+    return parse_mesh_format(value);
+  } catch (const Error& e) {
+    throw Error(e.kind(), std::string("--format: ") + e.what());
+  }
+}
+
+MeshFormat folder_format(const std::string& value) {
+  const MeshFormat f = mesh_format_flag(value);
+  return f == MeshFormat::Auto ? MeshFormat::Obj : f;
 }
 
 namespace {

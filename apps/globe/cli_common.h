@@ -8,6 +8,7 @@
 #include <string>
 
 #include "globe/core/progress.h"
+#include "globe/mesh/io.h"
 
 namespace globe::cli {
 
@@ -18,6 +19,22 @@ struct CommonFlags {
 
 /// Adds --json and --quiet to a subcommand.
 void add_common_flags(CLI::App* sub, CommonFlags& flags);
+
+/// Adds --format NAME (ply, obj, off, stl, glb) to a subcommand that writes meshes.
+void add_mesh_format_flag(CLI::App* sub, std::string& format, const std::string& help);
+
+/// The MeshFormat of a --format value ("" = not given: Auto). Throws a one-line
+/// globe::Error(InvalidInput) naming the flag and the accepted names.
+MeshFormat mesh_format_flag(const std::string& value);
+
+/// The format of a geometry-image folder's second remesh file from a --format value: "" = obj,
+/// today's default (remesh.ply is always written). Throws like mesh_format_flag.
+MeshFormat folder_format(const std::string& value);
+
+/// The --format help of the commands that write geometry-image folders.
+inline constexpr const char* kFolderFormatHelp =
+    "Format of the remesh file beside remesh.ply (which is always written): obj (default), off, "
+    "stl, glb, or ply for remesh.ply alone";
 
 /// A Progress callback that draws one updating line on stderr (at most ~10 updates a second), with
 /// stage, percent, elapsed seconds and ETA; silent when quiet.

@@ -1,5 +1,5 @@
-// `globe decompress F.gimz -o remesh.ply [--bytes N] [--level L] [--reference MESH]`: decodes a
-// .gimz file, a prefix of it or a coarser level, into its watertight remesh (compress.h).
+// `globe decompress F.gimz -o remesh.ply [--format F] [--bytes N] [--level L] [--reference MESH]`:
+// decodes a .gimz file, a prefix of it or a coarser level, into its watertight remesh (compress.h).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -16,7 +16,7 @@ namespace globe::cli {
 namespace {
 
 struct DecompressArgs {
-  std::string input, output, reference;
+  std::string input, output, reference, format;
   std::int64_t bytes = 0;
   int level = 0;
   std::int64_t samples = 500'000;
@@ -30,6 +30,8 @@ std::vector<std::uint8_t> read_file(const std::string& path) {
 }
 
 void run_decompress(const DecompressArgs& a) {
+  // A wrong format or a name that contradicts it fails before any work.
+  const MeshFormat format = output_mesh_format(a.output, mesh_format_flag(a.format));
   const std::vector<std::uint8_t> file = read_file(a.input);
   Mesh reference;
   if (!a.reference.empty()) reference = read_mesh(a.reference);
@@ -41,12 +43,13 @@ void run_decompress(const DecompressArgs& a) {
   } catch (const Error& e) {
     throw Error(e.kind(), a.input + ": " + e.what());
   }
-  write_mesh(r.decoded.remesh, a.output);
+  write_mesh(r.decoded.remesh, a.output, {.format = format});
   const std::int64_t used = r.decoded.bytes_used;
   nlohmann::json j;
   auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   j["input"] = a.input;
   j["output"] = a.output;
+  j["format"] = mesh_format_name(format);
   j["coder"] = gimz_coder_name(r.decoded.header.coder);
   j["domain"] = domain_name(r.decoded.header.domain);
   j["n"] = r.decoded.grid.n;
@@ -80,7 +83,9 @@ void register_decompress_command(CLI::App& app) {
   auto a = std::make_shared<DecompressArgs>();
   auto* sub = app.add_subcommand("decompress", "Decode a .gimz file into its watertight remesh");
   sub->add_option("input", a->input, "The .gimz file")->required();
-  sub->add_option("-o,--output", a->output, "Remesh to write (.ply, .obj, .off, .stl)")->required();
+  sub->add_option("-o,--output", a->output, "Remesh to write (.ply, .obj, .off, .stl, .glb)")
+      ->required();
+  add_mesh_format_flag(sub, a->format, "Format of the remesh (default: from the -o extension)");
   sub->add_option("--bytes", a->bytes, "Decode only the first N bytes of the file (0 = all)")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
   sub->add_option("--level", a->level, "Decode the coarser image of level L (n / 2^L)")

@@ -1,7 +1,7 @@
-// `globe lod DIR -o LODDIR [--json] [--quiet]`: level of detail from a geometry image (paper §6,
-// remesh/lod.h lod_geometry_image_folder): reads the folder `globe remesh` wrote (n a power of
-// two), subsamples by 2 down to n = 1 and writes LODDIR/n<m>/ (the geometry-image files and
-// remesh.ply / remesh.obj of every level) plus LODDIR/lod.json.
+// `globe lod DIR -o LODDIR [--format F] [--json] [--quiet]`: level of detail from a geometry image
+// (paper §6, remesh/lod.h lod_geometry_image_folder): reads the folder `globe remesh` wrote (n a
+// power of two), subsamples by 2 down to n = 1 and writes LODDIR/n<m>/ (the geometry-image files
+// and remesh.ply + remesh.obj, or remesh.<F>, of every level), LODDIR/lod.json and lod.png.
 #include <cstdio>
 #include <memory>
 
@@ -16,19 +16,22 @@ namespace {
 struct LodArgs {
   std::string input;
   std::string output;
+  std::string format;
   CommonFlags common;
 };
 
 void run_lod(const LodArgs& a) {
   const LodFolderResult r =
-      lod_geometry_image_folder(a.input, a.output, make_progress_printer(a.common.quiet));
+      lod_geometry_image_folder(a.input, a.output, {.mesh_format = folder_format(a.format)},
+                                make_progress_printer(a.common.quiet));
   write_picture(std::filesystem::path(a.output) / "lod.png", lod_strip(r.levels));  // the strip
   if (a.common.json) {
     print_json(r.report());
   } else {
-    for (const LodLevel& l : r.levels)
-      std::printf("n=%-5d %8d vertices %8d faces  -> %s/n%d/remesh.obj\n", l.n,
-                  l.remesh.mesh.n_vertices(), l.remesh.mesh.n_faces(), a.output.c_str(), l.n);
+    for (std::size_t k = 0; k < r.levels.size(); ++k)
+      std::printf("n=%-5d %8d vertices %8d faces  -> %s\n", r.levels[k].n,
+                  r.levels[k].remesh.mesh.n_vertices(), r.levels[k].remesh.mesh.n_faces(),
+                  r.level_meshes[k].c_str());
   }
 }
 
@@ -41,6 +44,7 @@ void register_lod_command(CLI::App& app) {
   sub->add_option("dir", args->input, "Output directory of `globe remesh` (n a power of two)")
       ->required();
   sub->add_option("-o,--output", args->output, "Output directory for the levels")->required();
+  add_mesh_format_flag(sub, args->format, kFolderFormatHelp);
   add_common_flags(sub, args->common);
   sub->callback([args] { run_lod(*args); });
 }

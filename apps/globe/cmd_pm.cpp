@@ -1,7 +1,7 @@
 // `globe pm MESH -o out.pm [--json]`: builds the progressive mesh of a closed genus-0 mesh down to
 // a tetrahedron (paper §3.5, pm/progressive_mesh.h) and writes it as a .pm file (pm/pm_file.h).
-// `globe pm --expand in.pm [--vertices K] -o mesh.obj`: writes the mesh refined to K vertices
-// (default all: the input again, in its vertex and face order).
+// `globe pm --expand in.pm [--vertices K] -o mesh.obj [--format F]`: writes the mesh refined to K
+// vertices (default all: the input again, in its vertex and face order).
 #include <cstdio>
 #include <filesystem>
 
@@ -21,6 +21,7 @@ struct PmArgs {
   std::string input;
   std::string expand;
   std::string output;
+  std::string format;
   Index vertices = -1;
   ProgressiveMeshOptions options;
   PipelineInputOptions input_options;
@@ -68,6 +69,8 @@ void run_build(const PmArgs& args) {
 }
 
 void run_expand(const PmArgs& args) {
+  // A wrong format or a name that contradicts it fails before any work.
+  const MeshFormat format = output_mesh_format(args.output, mesh_format_flag(args.format));
   Stopwatch read_timer;
   const ProgressiveMesh pm = read_progressive_mesh(args.expand);
   const double seconds_read = read_timer.seconds();
@@ -79,11 +82,12 @@ void run_expand(const PmArgs& args) {
   Stopwatch timer;
   const Mesh mesh = expand_progressive_mesh(pm, args.vertices);
   const double seconds = timer.seconds();
-  write_mesh(mesh, args.output);
+  write_mesh(mesh, args.output, {.format = format});
   if (args.common.json) {
     nlohmann::json j;
     j["input"] = args.expand;
     j["output"] = args.output;
+    j["format"] = mesh_format_name(format);
     j["vertices"] = mesh.n_vertices();
     j["faces"] = mesh.n_faces();
     j["full"] = mesh.n_vertices() == pm.n_vertices();
@@ -106,6 +110,8 @@ void register_pm_command(CLI::App& app) {
   sub->add_option("--expand", args->expand, "Expand this .pm file instead of building one");
   sub->add_option("-o,--output", args->output, ".pm file to write, or the mesh with --expand")
       ->required();
+  add_mesh_format_flag(sub, args->format,
+                       "With --expand: format of the mesh (default: from the -o extension)");
   sub->add_option("--vertices", args->vertices,
                   "With --expand: refine to this many vertices (default: all)");
   sub->add_option("--shape-weight", args->options.shape_weight,
@@ -129,6 +135,8 @@ void register_pm_command(CLI::App& app) {
       run_expand(*args);
     } else {
       if (args->vertices >= 0) throw_invalid_input("globe pm: --vertices needs --expand");
+      if (!args->format.empty())
+        throw_invalid_input("globe pm: --format needs --expand (a .pm file has one format)");
       run_build(*args);
     }
   });

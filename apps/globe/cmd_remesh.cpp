@@ -35,6 +35,7 @@ struct RemeshArgs {
   bool keep_orientation = false;
   int orient_starts = OrientOptions{}.starts;
   std::string split = cell_split_name(RemeshOptions{}.split);
+  std::string format;
   PipelineFlags pipeline;
   CommonFlags common;
 };
@@ -60,9 +61,12 @@ void run_remesh(const RemeshArgs& a) {
   j.param_file = a.param;
   j.save_param = a.save_param;
   j.output_dir = a.output;
+  j.mesh_format = folder_format(a.format);
   const RemeshJobResult r = remesh_job(a.input, j, make_progress_printer(a.common.quiet));
-  // remesh.png, sphere.png, remesh.glb (the render stage builds on remesh, not the other way).
-  write_remesh_views(a.output, r.mesh, r.sphere_points, r.result);
+  // remesh.png, sphere.png, remesh.glb (the render stage builds on remesh, not the other way;
+  // with --format glb the folder already has remesh.glb).
+  write_remesh_views(a.output, r.mesh, r.sphere_points, r.result,
+                     {.gltf = j.mesh_format != MeshFormat::Glb});
   if (a.common.json) {
     print_json(r.report());
     return;
@@ -81,10 +85,13 @@ void run_remesh(const RemeshArgs& a) {
                 m.accuracy.bbox_diagonal);
   std::printf("  seconds: param %.2f, sampling %.2f, metrics %.2f, total %.2f\n", r.seconds_param,
               m.seconds_locator + m.seconds_sampling, m.seconds_metrics, r.seconds_total);
+  const std::string other = j.mesh_format == MeshFormat::Ply || j.mesh_format == MeshFormat::Glb
+                                ? ""
+                                : "remesh" + mesh_format_extension(j.mesh_format) + ",";
   std::printf(
-      "  wrote %s/{geometry.exr,geometry.npy,normals.exr,remesh.ply,remesh.obj,"
-      "diagonals.npy,preview.png,remesh.png,sphere.png,remesh.glb,report.json}\n",
-      a.output.c_str());
+      "  wrote %s/{geometry.exr,geometry.npy,normals.exr,remesh.ply,%sdiagonals.npy,preview.png,"
+      "remesh.png,sphere.png,remesh.glb,report.json}\n",
+      a.output.c_str(), other.c_str());
 }
 
 }  // namespace
@@ -132,6 +139,7 @@ void register_remesh_command(CLI::App& app) {
                   "How grid cells inside a domain face are split: domain (tetra/octa: the "
                   "domain's pattern; cube: shorter), shorter (shorter diagonal on the surface), "
                   "center (the diagonal closest to the surface at the cell centre)");
+  add_mesh_format_flag(sub, args->format, kFolderFormatHelp);
   add_pipeline_flags(sub, args->pipeline);
   add_common_flags(sub, args->common);
   sub->callback([args] { run_remesh(*args); });

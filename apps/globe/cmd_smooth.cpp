@@ -1,8 +1,9 @@
-// `globe smooth INPUT -o smooth.ply [--resolution R] [--fit interpolate|least-squares] [--json]`:
-// one bicubic B-spline surface over a flat-octa geometry image (paper §6, after Losasso et al.
-// 2003; smooth/smooth.h). INPUT is a `globe remesh --domain flat-octa` folder or a closed genus-0
-// mesh (parametrized and remeshed here at --n). Writes the R × R tessellation with analytic
-// normals and the control grid as <stem>.control.npy and <stem>.control.exr.
+// `globe smooth INPUT -o smooth.ply [--format F] [--resolution R] [--fit
+// interpolate|least-squares]`: one bicubic B-spline surface over a flat-octa geometry image (paper
+// §6, after Losasso et al. 2003; smooth/smooth.h). INPUT is a `globe remesh --domain flat-octa`
+// folder or a closed genus-0 mesh (parametrized and remeshed here at --n). Writes the R × R
+// tessellation with analytic normals and the control grid as <stem>.control.npy and
+// <stem>.control.exr.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -17,6 +18,7 @@ namespace {
 struct SmoothArgs {
   std::string input;
   std::string output;
+  std::string format;
   int resolution = 257;
   int max_resolution = kDefaultMaxSmoothResolution;
   std::string fit = "interpolate";
@@ -39,6 +41,8 @@ nlohmann::json accuracy_json(const CompareResult& r) {
 }
 
 void run_smooth(const SmoothArgs& a) {
+  // A wrong format or a name that contradicts it fails before any work.
+  const MeshFormat format = output_mesh_format(a.output, mesh_format_flag(a.format));
   SmoothMeshOptions o;
   o.smooth.resolution = a.resolution;
   o.smooth.max_resolution = a.max_resolution;
@@ -48,7 +52,7 @@ void run_smooth(const SmoothArgs& a) {
   o.metrics = !a.no_metrics;
   o.compare.samples = a.samples;
   const SmoothResult r = smooth_input(a.input, o, make_progress_printer(a.common.quiet));
-  write_smooth_files(a.output, r);
+  write_smooth_files(a.output, r, format);
   const SmoothFitResult& f = r.fit;
   const Mesh& m = r.tessellation.mesh;
   const bool from_mesh = r.accuracy.samples > 0 || r.seconds_param > 0;
@@ -56,6 +60,7 @@ void run_smooth(const SmoothArgs& a) {
     nlohmann::json j;
     j["input"] = a.input;
     j["output"] = a.output;
+    j["format"] = mesh_format_name(format);
     j["control_npy"] = smooth_control_npy_path(a.output).string();
     j["control_exr"] = smooth_control_exr_path(a.output).string();
     j["fit"] = smooth_fit_name(f.fit);
@@ -115,6 +120,9 @@ void register_smooth_command(CLI::App& app) {
                   "Tessellation (.ply keeps the normals); the control grid is written beside it "
                   "as <stem>.control.npy and <stem>.control.exr")
       ->required();
+  add_mesh_format_flag(sub, args->format,
+                       "Format of the tessellation (default: from the -o extension; ply and glb "
+                       "keep the normals)");
   sub->add_option("--resolution", args->resolution,
                   "Tessellation R: R x R parameter samples, welded across the cuts (default 257)");
   sub->add_option("--max-resolution", args->max_resolution,

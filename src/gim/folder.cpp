@@ -125,7 +125,8 @@ GeometryImageFolder read_geometry_image_folder(const std::filesystem::path& dir)
 }
 
 void write_geometry_image_folder(const std::filesystem::path& dir, const DomainGrid& grid,
-                                 const GeometryImageChannels& ch, const Mesh* remesh) {
+                                 const GeometryImageChannels& ch, const Mesh* remesh,
+                                 MeshFormat remesh_format) {
   const auto ns = static_cast<std::size_t>(grid.n_samples());
   if (ch.positions.size() != ns)
     throw_invalid_input("write_geometry_image_folder: sample count does not match the grid");
@@ -200,7 +201,11 @@ void write_geometry_image_folder(const std::filesystem::path& dir, const DomainG
     });
   if (remesh) {
     jobs.emplace_back([&] { write_mesh(*remesh, dir / "remesh.ply", {.binary = true}); });
-    jobs.emplace_back([&] { write_mesh(*remesh, dir / "remesh.obj"); });
+    const MeshFormat other = remesh_format == MeshFormat::Auto ? MeshFormat::Obj : remesh_format;
+    if (other != MeshFormat::Ply) {
+      const std::filesystem::path path = dir / ("remesh" + mesh_format_extension(other));
+      jobs.emplace_back([&remesh, path] { write_mesh(*remesh, path); });
+    }
   }
   std::vector<std::exception_ptr> errors(jobs.size());
   tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t k) {

@@ -282,10 +282,48 @@ MeshFormat parse_mesh_format(const std::string& name) {
   throw_invalid_input("unknown mesh format '" + name + "' (use obj, off, ply, stl or glb)");
 }
 
+std::string mesh_format_extension(MeshFormat format) {
+  switch (format) {
+    case MeshFormat::Obj:
+      return ".obj";
+    case MeshFormat::Off:
+      return ".off";
+    case MeshFormat::Ply:
+      return ".ply";
+    case MeshFormat::Stl:
+      return ".stl";
+    case MeshFormat::Glb:
+      return ".glb";
+    case MeshFormat::Auto:
+      break;
+  }
+  return "";
+}
+
+std::string mesh_format_name(MeshFormat format) {
+  return format == MeshFormat::Auto ? "auto" : mesh_format_extension(format).substr(1);
+}
+
+MeshFormat output_mesh_format(const fs::path& path, MeshFormat requested) {
+  if (requested == MeshFormat::Auto) return format_from_extension(path);
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (MeshFormat f :
+       {MeshFormat::Obj, MeshFormat::Off, MeshFormat::Ply, MeshFormat::Stl, MeshFormat::Glb})
+    if (f != requested && ext == mesh_format_extension(f)) {
+      fs::path fixed = path;
+      fixed.replace_extension(mesh_format_extension(requested));
+      throw_invalid_input(path.string() + ": the name ends in " + path.extension().string() +
+                          " but the format asked for is " + mesh_format_name(requested) +
+                          "; name the file " + fixed.filename().string() + " or ask for " +
+                          mesh_format_name(f));
+    }
+  return requested;
+}
+
 void write_mesh(const Mesh& mesh, const fs::path& path, const WriteOptions& options) {
   const std::string name = path.string();
-  const MeshFormat format =
-      options.format == MeshFormat::Auto ? format_from_extension(path) : options.format;
+  const MeshFormat format = output_mesh_format(path, options.format);
   check_mesh(mesh, name, options);
   if (format != MeshFormat::Ply && !options.vertex_properties.empty()) {
     throw_invalid_input(name + ": extra vertex properties can only be written to PLY");

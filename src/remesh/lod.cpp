@@ -85,13 +85,21 @@ nlohmann::json LodFolderResult::report() const {
          {"grid", {{"width", l.grid.width}, {"height", l.grid.height}, {"charts", l.grid.charts}}},
          {"vertices", l.remesh.mesh.n_vertices()},
          {"faces", l.remesh.mesh.n_faces()},
-         {"dir", k < level_dirs.size() ? level_dirs[k] : std::string()}});
+         {"dir", k < level_dirs.size() ? level_dirs[k] : std::string()},
+         {"mesh", k < level_meshes.size() ? level_meshes[k] : std::string()}});
   }
   return out;
 }
 
 LodFolderResult lod_geometry_image_folder(const std::filesystem::path& input,
                                           const std::filesystem::path& output,
+                                          const Progress& progress) {
+  return lod_geometry_image_folder(input, output, LodFolderOptions{}, progress);
+}
+
+LodFolderResult lod_geometry_image_folder(const std::filesystem::path& input,
+                                          const std::filesystem::path& output,
+                                          const LodFolderOptions& options,
                                           const Progress& progress) {
   const GeometryImageFolder folder = read_geometry_image_folder(input);
   LodFolderResult r;
@@ -112,8 +120,11 @@ LodFolderResult lod_geometry_image_folder(const std::filesystem::path& input,
     const LodLevel& l = r.levels[k];
     std::filesystem::path ld = output / "n";  // (+= avoids GCC 12's false -Wrestrict on "n" + s)
     ld += std::to_string(l.n);
-    write_geometry_image_files(ld, l.grid, l.samples, l.remesh.mesh);
+    write_geometry_image_files(ld, l.grid, l.samples, l.remesh.mesh, options.mesh_format);
     r.level_dirs.push_back(ld.string());
+    const MeshFormat f =
+        options.mesh_format == MeshFormat::Auto ? MeshFormat::Obj : options.mesh_format;
+    r.level_meshes.push_back((ld / ("remesh" + mesh_format_extension(f))).string());
     report_progress(progress, "lod", static_cast<double>(k + 1) / r.levels.size());
   }
   write_string_atomically(output / "lod.json", r.report().dump(2) + "\n");

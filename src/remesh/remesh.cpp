@@ -286,17 +286,19 @@ RemeshResult remesh_geometry_image(const Mesh& mesh, std::span<const Vec3> spher
 }
 
 void write_geometry_image_files(const std::filesystem::path& dir, const DomainGrid& grid,
-                                const SurfaceSamples& samples, const Mesh& remesh) {
+                                const SurfaceSamples& samples, const Mesh& remesh,
+                                MeshFormat mesh_format) {
   write_geometry_image_folder(dir, grid,
                               {.positions = samples.positions,
                                .valid = samples.valid,
                                .normals = samples.normals,
                                .colors = samples.colors,
                                .texcoords = samples.texcoords},
-                              &remesh);
+                              &remesh, mesh_format);
 }
 
-void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& result) {
+void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& result,
+                        MeshFormat mesh_format) {
   // The centre rule used samples that are not in the image: keep its choice per cell.
   const bool diagonals = result.split == CellSplit::CenterSample;
   write_geometry_image_folder(
@@ -308,7 +310,7 @@ void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& re
        .texcoords = result.samples.texcoords,
        .cell_diagonal_02 = diagonals ? std::span<const std::uint8_t>(result.remesh.cell_diagonal_02)
                                      : std::span<const std::uint8_t>()},
-      &result.remesh.mesh);
+      &result.remesh.mesh, mesh_format);
 }
 
 }  // namespace globe

@@ -146,7 +146,7 @@ RemeshJobResult run(const Mesh& raw, std::string_view input_name, const RemeshJo
   prepared.beside_metrics = [&](const RemeshResult& partial) {
     if (!options.output_dir.empty()) {
       Stopwatch w;
-      write_remesh_files(options.output_dir, partial);
+      write_remesh_files(options.output_dir, partial, options.mesh_format);
       out.seconds_write = w.seconds();
     }
     out.remesh_boundary_loops = static_cast<Index>(find_boundary_loops(partial.remesh.mesh).size());

@@ -122,7 +122,10 @@ std::filesystem::path smooth_control_exr_path(const std::filesystem::path& mesh_
   return p.replace_extension(".control.exr");
 }
 
-void write_smooth_files(const std::filesystem::path& mesh_path, const SmoothResult& result) {
+void write_smooth_files(const std::filesystem::path& mesh_path, const SmoothResult& result,
+                        MeshFormat format) {
+  // Checked first, so a contradicting name leaves no control grid behind either.
+  format = output_mesh_format(mesh_path, format);
   const SmoothSurface& s = result.fit.surface;
   const int W = s.size();
   std::vector<float> flat(static_cast<std::size_t>(W) * W * 3);
@@ -130,7 +133,7 @@ void write_smooth_files(const std::filesystem::path& mesh_path, const SmoothResu
     for (int c = 0; c < 3; ++c) flat[3 * k + c] = static_cast<float>(s.control_points()[k][c]);
   write_npy(smooth_control_npy_path(mesh_path), flat, {W, W, 3});
   write_exr(smooth_control_exr_path(mesh_path), FloatImage{W, W, 3, flat});
-  write_mesh(result.tessellation.mesh, mesh_path, {.binary = true});
+  write_mesh(result.tessellation.mesh, mesh_path, {.format = format, .binary = true});
 }
 
 SmoothSurface read_smooth_control_grid(const std::filesystem::path& path) {

@@ -7,7 +7,9 @@
 //   mask.png       8-bit, 255 = valid, when some samples are invalid
 //   preview.png    Figure 14's two-light shading of the geometry alone
 //   diagonals.npy  float32 [6 ×] cells_y × cells_x, 1 = cell split along corners 0–2 (optional)
-//   remesh.ply, remesh.obj   the remesh the image encodes (when given)
+//   remesh.ply     the remesh the image encodes (when given; binary, what the readers load)
+//   remesh.obj     the same remesh for other programs: .obj by default, or .off/.stl/.glb
+//                  (`--format`); none when the format asked for is ply
 //   report.json    the job's report; the reader needs its "domain" and "n" ("split" optional)
 // EXR and PNG place the cube's 6 charts side by side left to right (+x, −x, +y, −y, +z, −z).
 #pragma once
@@ -20,6 +22,7 @@
 
 #include "globe/core/types.h"
 #include "globe/gim/domain_grid.h"
+#include "globe/mesh/io.h"
 #include "globe/mesh/mesh.h"
 
 namespace globe {
@@ -60,14 +63,17 @@ struct GeometryImageFolder {
 /// diagonals.npy's cell count does not match the report's domain and n (naming both).
 GeometryImageFolder read_geometry_image_folder(const std::filesystem::path& dir);
 
-/// Writes the image files of `channels` over `grid` into `dir` (created if needed), and
-/// remesh.ply (binary) / remesh.obj when `remesh` is given. Files are written concurrently, each
-/// atomically; if several fail, the error of the first in the list above is thrown (whatever the
-/// scheduling). Throws globe::Error(InvalidInput) if a channel has the wrong size, IoError when a
-/// file cannot be written. report.json is written by write_geometry_image_report.
+/// Writes the image files of `channels` over `grid` into `dir` (created if needed), and, when
+/// `remesh` is given, remesh.ply (binary, always: the folder's readers load it) and the remesh
+/// again as remesh<ext> in `remesh_format` (default .obj; Ply: remesh.ply alone; Auto = Obj). Files
+/// are written concurrently, each atomically; if several fail, the error of the first in the list
+/// above is thrown (whatever the scheduling). Throws globe::Error(InvalidInput) if a channel has
+/// the wrong size, IoError when a file cannot be written. report.json is written by
+/// write_geometry_image_report.
 void write_geometry_image_folder(const std::filesystem::path& dir, const DomainGrid& grid,
                                  const GeometryImageChannels& channels,
-                                 const Mesh* remesh = nullptr);
+                                 const Mesh* remesh = nullptr,
+                                 MeshFormat remesh_format = MeshFormat::Obj);
 
 /// Writes `report` (pretty, 2-space indent, newline-terminated) as dir/report.json, atomically.
 void write_geometry_image_report(const std::filesystem::path& dir, const nlohmann::json& report);

@@ -90,13 +90,28 @@ Mesh read_mesh(const std::filesystem::path& path, const ReadOptions& options = {
 Mesh parse_mesh(std::string_view bytes, MeshFormat format, const std::string& name,
                 const ReadOptions& options = {}, ReadReport* report = nullptr);
 
-/// Writes `mesh` atomically (temporary file + rename; nothing is left behind on failure).
-/// Throws globe::Error(InvalidInput) for an unknown extension, invalid face indices or attribute
+/// Writes `mesh` atomically (temporary file + rename; nothing is left behind on failure) in
+/// output_mesh_format(path, options.format).
+/// Throws globe::Error(InvalidInput) for an unknown extension, an extension that contradicts
+/// options.format, invalid face indices or attribute
 /// arrays whose size is not #V, and IoError when the file cannot be written.
 void write_mesh(const Mesh& mesh, const std::filesystem::path& path,
                 const WriteOptions& options = {});
 
 /// Format chosen for `path` by its extension; throws InvalidInput for an unknown extension.
 MeshFormat format_from_extension(const std::filesystem::path& path);
+
+/// The file extension of `format`: ".obj", ".off", ".ply", ".stl" or ".glb" (Auto: "").
+std::string mesh_format_extension(MeshFormat format);
+
+/// The lower-case name of `format` as parse_mesh_format accepts it ("auto" for Auto).
+std::string mesh_format_name(MeshFormat format);
+
+/// The format write_mesh writes `path` in: `requested` unless it is Auto, else the extension's.
+/// A file name whose extension is another known mesh format is refused rather than given bytes
+/// its name contradicts: throws globe::Error(InvalidInput) "out.obj: the name ends in .obj but
+/// the format asked for is glb; name the file out.glb or ask for obj". A name without a mesh
+/// extension is written as asked.
+MeshFormat output_mesh_format(const std::filesystem::path& path, MeshFormat requested);
 
 }  // namespace globe

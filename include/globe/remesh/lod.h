@@ -41,19 +41,34 @@ struct LodFolderResult {
   std::string input;   ///< the folder read, as given
   std::string output;  ///< the directory the levels were written under
   DomainType domain = DomainType::Octahedron;
-  CellSplit split = CellSplit::Domain;  ///< the remesh's split (report.json "split")
-  std::vector<LodLevel> levels;         ///< n, n/2, …, 1
-  std::vector<std::string> level_dirs;  ///< output/n<m> of each level
+  CellSplit split = CellSplit::Domain;    ///< the remesh's split (report.json "split")
+  std::vector<LodLevel> levels;           ///< n, n/2, …, 1
+  std::vector<std::string> level_dirs;    ///< output/n<m> of each level
+  std::vector<std::string> level_meshes;  ///< the mesh file of each level for other programs
+                                          ///< (output/n<m>/remesh.obj by default)
   /// The JSON report (also written as output/lod.json): input, domain, split, and per level n,
-  /// grid {width, height, charts}, vertices, faces, dir.
+  /// grid {width, height, charts}, vertices, faces, dir, mesh.
   nlohmann::json report() const;
+};
+
+struct LodFolderOptions {
+  /// Each level's second remesh file beside its remesh.ply: remesh.obj (default), .off, .stl,
+  /// .glb; Ply writes remesh.ply alone (`globe lod --format`).
+  MeshFormat mesh_format = MeshFormat::Obj;
 };
 
 /// `globe lod`: reads the geometry-image folder `input` (gim/folder.h; n a power of two),
 /// computes geometry_image_lod with the folder's split (its diagonals.npy for the centre rule's
 /// level n) and writes every level to output/n<m>/ (write_geometry_image_files) and the report to
-/// output/lod.json. Throws what read_geometry_image_folder and geometry_image_lod throw — before
-/// any progress is reported or any file written — and IoError when a file cannot be written.
+/// output/lod.json; each level's mesh files as options.mesh_format says. Throws what
+/// read_geometry_image_folder and geometry_image_lod throw — before any progress is reported or any
+/// file written — and IoError when a file cannot be written.
+LodFolderResult lod_geometry_image_folder(const std::filesystem::path& input,
+                                          const std::filesystem::path& output,
+                                          const LodFolderOptions& options,
+                                          const Progress& progress = {});
+
+/// The same with the default LodFolderOptions.
 LodFolderResult lod_geometry_image_folder(const std::filesystem::path& input,
                                           const std::filesystem::path& output,
                                           const Progress& progress = {});

@@ -21,6 +21,7 @@
 #include "globe/core/progress.h"
 #include "globe/domain/domain_map.h"
 #include "globe/gim/domain_grid.h"
+#include "globe/mesh/io.h"
 #include "globe/mesh/mesh.h"
 #include "globe/metrics/compare.h"
 #include "globe/metrics/stretch_dm.h"
@@ -250,14 +251,17 @@ CompareResult remesh_accuracy(const AccuracyReference& reference, const RemeshRe
 /// Writes geometry.exr (float32 RGB = XYZ, RGBA with A = mask when some samples are invalid),
 /// geometry.npy (float32 H × W × 3, or 6 × H × W × 3 for the cube), normals.exr, colors.exr /
 /// texcoords.exr when present, mask.png when some samples are invalid, preview.png, remesh.ply
-/// and remesh.obj into `dir` (created if needed); for CellSplit::CenterSample also diagonals.npy
+/// and remesh.obj (or remesh<ext> in `mesh_format`, none for Ply: write_geometry_image_folder)
+/// into `dir` (created if needed); for CellSplit::CenterSample also diagonals.npy
 /// (float32 [6 ×] cells_y × cells_x, 1 = the cell is split along corners 0–2; that split used
 /// samples that are not in the image). EXR and PNG place the cube's 6 charts side by
 /// side left to right in the order +x, −x, +y, −y, +z, −z (image 6W × H). All writes are atomic.
-void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& result);
+void write_remesh_files(const std::filesystem::path& dir, const RemeshResult& result,
+                        MeshFormat mesh_format = MeshFormat::Obj);
 
 /// The same from a grid and its samples (used by LOD and tests).
 void write_geometry_image_files(const std::filesystem::path& dir, const DomainGrid& grid,
-                                const SurfaceSamples& samples, const Mesh& remesh);
+                                const SurfaceSamples& samples, const Mesh& remesh,
+                                MeshFormat mesh_format = MeshFormat::Obj);
 
 }  // namespace globe

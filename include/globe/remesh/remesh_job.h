@@ -37,6 +37,9 @@ struct RemeshJobOptions {
   std::string save_param = {};
   /// Non-empty: write the geometry-image folder there (write_remesh_files) and its report.json.
   std::string output_dir = {};
+  /// The folder's second remesh file beside remesh.ply: remesh.obj (default), .off, .stl, .glb;
+  /// Ply writes remesh.ply alone (`globe remesh --format`).
+  MeshFormat mesh_format = MeshFormat::Obj;
 };
 
 struct RemeshJobResult {

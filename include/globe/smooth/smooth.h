@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "globe/core/progress.h"
+#include "globe/mesh/io.h"
 #include "globe/mesh/mesh.h"
 #include "globe/mesh/validate.h"
 #include "globe/metrics/compare.h"
@@ -78,12 +79,14 @@ SmoothResult smooth_input(const std::filesystem::path& input, const SmoothMeshOp
 SmoothResult smooth_mesh(const Mesh& mesh, const SmoothMeshOptions& options = {},
                          const Progress& progress = {});
 
-/// Writes the tessellation to `mesh_path` (any write_mesh format; PLY keeps the normals) and the
+/// Writes the tessellation to `mesh_path` in `format` (Auto: by its extension; any write_mesh
+/// format; PLY and glTF keep the normals; a name contradicting `format` throws) and the
 /// control grid beside it as <stem>.control.npy (float32, (2n+1) × (2n+1) × 3, [j][i] = control
 /// point (i, j)) and <stem>.control.exr (float32 RGB, row j = image row j), the layout of the
 /// geometry image's own files. Every write is atomic. Throws globe::Error(IoError) when a file
 /// cannot be written.
-void write_smooth_files(const std::filesystem::path& mesh_path, const SmoothResult& result);
+void write_smooth_files(const std::filesystem::path& mesh_path, const SmoothResult& result,
+                        MeshFormat format = MeshFormat::Auto);
 
 /// The control-grid paths write_smooth_files uses for `mesh_path`.
 std::filesystem::path smooth_control_npy_path(const std::filesystem::path& mesh_path);
