@@ -207,6 +207,30 @@ Mesh read_render_input(const std::filesystem::path& input) {
   return read_mesh(ply);
 }
 
+RenderResult render_files(std::span<const std::filesystem::path> inputs,
+                          const std::filesystem::path& output, const RenderOptions& options,
+                          int gap) {
+  Stopwatch watch;
+  if (inputs.empty()) throw_invalid_input("render: no input mesh");
+  if (gap < 0 || gap > 4096)
+    throw_invalid_input("render: gap " + std::to_string(gap) + " is outside 0 ... 4096 pixels");
+  RenderOptions o = options;
+  std::vector<Picture> panels;
+  RenderResult r;
+  for (const std::filesystem::path& input : inputs) {
+    const Mesh mesh = read_render_input(input);
+    if (o.frame.radius <= 0.0) o.frame = frame_of(mesh);  // the first input frames them all
+    RenderResult one = render_mesh(mesh, o);
+    r.drawn_faces += one.drawn_faces;
+    r.covered_pixels += one.covered_pixels;
+    panels.push_back(std::move(one.picture));
+  }
+  r.picture = panels.size() == 1 ? std::move(panels[0]) : side_by_side(panels, gap, o.background);
+  write_picture(output, r.picture);
+  r.seconds = watch.seconds();
+  return r;
+}
+
 RenderResult render_file(const std::filesystem::path& input, const std::filesystem::path& output,
                          const RenderOptions& options) {
   Stopwatch watch;

@@ -7,9 +7,11 @@
 #include <cmath>
 
 #include "globe/core/error.h"
+#include "globe/mesh/io.h"
 #include "globe/mesh/shapes.h"
 #include "globe/render/figures.h"
 #include "globe/render/render.h"
+#include "support/fixtures.h"
 
 namespace globe {
 namespace {
@@ -223,6 +225,35 @@ TEST(Render, FiguresHaveTheirPanels) {
   EXPECT_THROW(sphere_figure(sphere, std::span<const Vec3>(sphere.positions).first(3), f), Error);
   const Picture rf = remesh_figure(sphere, icosphere(1), f);
   EXPECT_EQ(rf.width, 2 * 64 + 4);
+}
+
+// Panels share the first input's frame: a sphere of half the radius covers a quarter of the
+// pixels the unit sphere covers, where framing each by its own bounds would draw them alike.
+TEST(Render, PanelsShareOneFrame) {
+  const auto dir = test::temp_dir();
+  Mesh big = icosphere(4), small = big;
+  for (Vec3& p : small.positions) p *= 0.5;
+  write_mesh(big, dir / "big.ply");
+  write_mesh(small, dir / "small.ply");
+  RenderOptions o = front(120);
+  o.frame = {};  // the first input's
+  const std::vector<std::filesystem::path> inputs = {dir / "big.ply", dir / "small.ply"};
+  const RenderResult r = render_files(inputs, dir / "both.png", o, 6);
+  ASSERT_EQ(r.picture.width, 2 * 120 + 6);
+  ASSERT_EQ(r.picture.height, 120);
+  EXPECT_TRUE(std::filesystem::exists(dir / "both.png"));
+  std::int64_t left = 0, right = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 120; ++x) {
+      left += !is_background(r.picture, x, y);
+      right += !is_background(r.picture, 126 + x, y);
+    }
+  EXPECT_EQ(left + right, r.covered_pixels);
+  EXPECT_NEAR(static_cast<double>(right) / left, 0.25, 0.02);
+  // One input is render_file's picture.
+  const RenderResult one = render_files(std::span(inputs).first(1), dir / "one.png", o);
+  EXPECT_EQ(one.picture.rgb, render_file(inputs[0], dir / "one-file.png", o).picture.rgb);
+  EXPECT_THROW(render_files({}, dir / "none.png", o), Error);
 }
 
 }  // namespace

@@ -74,4 +74,14 @@ Mesh read_render_input(const std::filesystem::path& input);
 RenderResult render_file(const std::filesystem::path& input, const std::filesystem::path& output,
                          const RenderOptions& options = {});
 
+/// `globe render A B …`: every input (read_render_input) rendered with `options` into a
+/// width × height panel, left to right `gap` pixels apart, all with one camera and one frame
+/// (options.frame, or the first input's frame_of when its radius ≤ 0) so that the panels compare
+/// at one scale (a decoded mesh at several rates, a remesh beside its smooth surface). Returns
+/// the whole picture, the sums of drawn faces and covered pixels and the whole call's seconds.
+/// Throws InvalidInput for no input or a gap outside 0 … 4096, and what render_file throws.
+RenderResult render_files(std::span<const std::filesystem::path> inputs,
+                          const std::filesystem::path& output, const RenderOptions& options = {},
+                          int gap = 8);
+
 }  // namespace globe
