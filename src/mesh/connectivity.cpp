@@ -7,7 +7,7 @@
 
 namespace globe {
 
-Connectivity build_connectivity(const Mesh& mesh) {
+Connectivity build_connectivity(const Mesh& mesh, const ConnectivityOptions& options) {
   Connectivity c;
   const Index nv = mesh.n_vertices(), nf = mesh.n_faces();
   c.n_vertices = nv;
@@ -96,21 +96,24 @@ Connectivity build_connectivity(const Mesh& mesh) {
         if (distinct(mesh.faces[f], k)) c.vf_faces[fill[mesh.faces[f][k]]++] = f;
   }
 
-  // Vertex -> vertices: filling in edge order yields ascending neighbour lists.
-  c.vv_offsets.assign(nv + 1, 0);
-  for (const auto& e : c.edges) {
-    ++c.vv_offsets[e[0] + 1];
-    ++c.vv_offsets[e[1] + 1];
-  }
-  for (Index v = 0; v < nv; ++v) c.vv_offsets[v + 1] += c.vv_offsets[v];
-  c.vv_vertices.resize(c.vv_offsets[nv]);
-  {
-    std::vector<Index> fill(c.vv_offsets.begin(), c.vv_offsets.end() - 1);
+  if (options.vertex_neighbours) {
+    // Vertex -> vertices: filling in edge order yields ascending neighbour lists.
+    c.vv_offsets.assign(nv + 1, 0);
     for (const auto& e : c.edges) {
-      c.vv_vertices[fill[e[0]]++] = e[1];
-      c.vv_vertices[fill[e[1]]++] = e[0];
+      ++c.vv_offsets[e[0] + 1];
+      ++c.vv_offsets[e[1] + 1];
+    }
+    for (Index v = 0; v < nv; ++v) c.vv_offsets[v + 1] += c.vv_offsets[v];
+    c.vv_vertices.resize(c.vv_offsets[nv]);
+    {
+      std::vector<Index> fill(c.vv_offsets.begin(), c.vv_offsets.end() - 1);
+      for (const auto& e : c.edges) {
+        c.vv_vertices[fill[e[0]]++] = e[1];
+        c.vv_vertices[fill[e[1]]++] = e[0];
+      }
     }
   }
+  if (!options.boundary_loops) return c;
 
   // Boundary loops: follow boundary halfedges head to tail.
   std::vector<Index> bout_offsets(nv + 1, 0);

@@ -11,6 +11,7 @@
 
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
+#include "globe/mesh/connectivity.h"
 
 namespace globe {
 namespace {
@@ -396,9 +397,6 @@ void refine_cap(FillContext& ctx, const BoundaryLoop& loop, Index first_face) {
 std::vector<BoundaryLoop> find_boundary_loops(const Mesh& mesh) {
   const Index nv = mesh.n_vertices();
   const std::string label = mesh_label(mesh);
-  // One entry per face corner edge: undirected key in the high bits, direction (a < b) in bit 0.
-  std::vector<std::pair<std::uint64_t, std::uint8_t>> half;
-  half.reserve(3 * mesh.faces.size());
   for (Index f = 0; f < mesh.n_faces(); ++f) {
     const Face& t = mesh.faces[f];
     for (int c = 0; c < 3; ++c) {
@@ -409,32 +407,29 @@ std::vector<BoundaryLoop> find_boundary_loops(const Mesh& mesh) {
       if (a == b)
         throw_invalid_input(label + ": face " + std::to_string(f) + " repeats vertex " +
                             std::to_string(a) + "; remove degenerate faces before filling holes");
-      half.emplace_back(edge_key(a, b), a < b ? 1 : 0);
     }
   }
-  std::sort(half.begin(), half.end());
-
+  // Edges in (lo, hi) order from the topology core, so the examples are the smallest edges.
+  const Connectivity c =
+      build_connectivity(mesh, {.vertex_neighbours = false, .boundary_loops = false});
   std::vector<std::pair<Index, Index>> hole_he;  // halfedges the caps traverse: (from, to)
   std::size_t nonmanifold = 0, misoriented = 0;
   std::uint64_t example_nm = 0, example_mo = 0;
-  for (std::size_t i = 0; i < half.size();) {
-    std::size_t j = i;
-    while (j < half.size() && half[j].first == half[i].first) ++j;
-    const std::size_t count = j - i;
-    const Index lo = static_cast<Index>(half[i].first >> 32);
-    const Index hi = static_cast<Index>(half[i].first & 0xffffffffu);
+  std::vector<Index> edge_halfedge(c.edges.size(), -1);  // one halfedge of each edge
+  for (Index h = 0; h < 3 * mesh.n_faces(); ++h) edge_halfedge[c.halfedge_edge[h]] = h;
+  for (std::size_t e = 0; e < c.edges.size(); ++e) {
+    const Index count = c.edge_face_count[e];
+    const Index h = edge_halfedge[e];
     if (count == 1) {
-      // The face traverses lo->hi if the bit is set; the cap must traverse it the other way.
-      if (half[i].second)
-        hole_he.emplace_back(hi, lo);
-      else
-        hole_he.emplace_back(lo, hi);
+      // The cap traverses the face's edge the other way.
+      hole_he.emplace_back(Connectivity::to(mesh, h), Connectivity::from(mesh, h));
     } else if (count == 2) {
-      if (half[i].second == half[i + 1].second && misoriented++ == 0) example_mo = half[i].first;
+      if (Connectivity::from(mesh, c.opposite[h]) == Connectivity::from(mesh, h) &&
+          misoriented++ == 0)
+        example_mo = edge_key(c.edges[e][0], c.edges[e][1]);
     } else if (nonmanifold++ == 0) {
-      example_nm = half[i].first;
+      example_nm = edge_key(c.edges[e][0], c.edges[e][1]);
     }
-    i = j;
   }
   auto edge_name = [](std::uint64_t key) {
     return std::to_string(key >> 32) + "-" + std::to_string(key & 0xffffffffu);

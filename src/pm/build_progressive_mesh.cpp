@@ -2,7 +2,9 @@
 // legality tests are described in include/globe/pm/progressive_mesh.h and docs/pm.md.
 //
 // Data structure: flat face array (input corner slots kept, so orientation and corner order survive
-// every collapse) plus one small vector of incident faces per vertex. A half-edge collapse u -> v
+// every collapse) plus one small vector of incident faces per vertex, started from the topology
+// core's vertex-face lists (mesh/connectivity.h, built once by the input check). A half-edge
+// collapse u -> v
 // only rewrites the faces of u, so this is all the adjacency the collapse needs; neighbours are
 // read off the faces (the vertex after u in each face of u). Measured against OpenMesh's
 // halfedge mesh + decimater (bench/RESULTS-pm.md): about 3x less CPU time with more checks, and
@@ -100,7 +102,9 @@ enum class Mode { Strict = 0, Relaxed = 1, Topology = 2 };
 
 class Simplifier {
  public:
-  Simplifier(const Mesh& mesh, const ProgressiveMeshOptions& options)
+  // `c`: the connectivity of `mesh` (require_closed_genus0's), whose vertex-face lists list
+  // each vertex's faces in increasing order, as the collapse order was defined on.
+  Simplifier(const Mesh& mesh, const Connectivity& c, const ProgressiveMeshOptions& options)
       : options_(options), faces_(mesh.faces) {
     const Index nv = mesh.n_vertices();
     const Index nf = mesh.n_faces();
@@ -111,13 +115,13 @@ class Simplifier {
     p_.resize(nv);
     for (Index i = 0; i < nv; ++i) p_[i] = (mesh.positions[i] - lo) * scale;
 
-    std::vector<Index> degree(nv, 0);
-    for (const Face& f : faces_)
-      for (Index v : f) ++degree[v];
     vf_.resize(nv);
-    for (Index i = 0; i < nv; ++i) vf_[i].reserve(degree[i] + 2);
-    for (Index f = 0; f < nf; ++f)
-      for (Index v : faces_[f]) vf_[v].push_back(f);
+    for (Index i = 0; i < nv; ++i) {
+      const auto first = c.vf_faces.begin() + c.vf_offsets[i];
+      const auto last = c.vf_faces.begin() + c.vf_offsets[i + 1];
+      vf_[i].reserve(static_cast<std::size_t>(last - first) + 2);
+      vf_[i].assign(first, last);
+    }
     face_alive_.assign(nf, 1);
 
     q_.resize(nv);
@@ -523,10 +527,13 @@ ProgressiveMeshResult build_progressive_mesh(const Mesh& mesh,
                                              const Progress& progress) {
   Stopwatch timer;
   check_options(options, mesh);
-  detail::require_closed_genus0(mesh);
+  // The connectivity lives only until the simplifier has its own lists.
+  Simplifier simplifier = [&] {
+    const Connectivity connectivity = detail::require_closed_genus0(mesh);
+    return Simplifier(mesh, connectivity, options);
+  }();
   report_progress(progress, "progressive mesh", 0.0);
   ProgressiveMeshResult result;
-  Simplifier simplifier(mesh, options);
   simplifier.run(result, progress);
   result.n_rejected_collapses += simplifier.n_rejected_;
   result.pm = simplifier.make_progressive_mesh(mesh);

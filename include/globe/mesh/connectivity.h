@@ -1,9 +1,12 @@
-// Compact, read-only adjacency over a Mesh's face list (flat arrays, built in O(F·valence)):
+// The topology core: compact, read-only adjacency over a Mesh's face list (flat arrays, built once
+// in O(F·log valence) by a counting sort on the smaller endpoint of each edge):
 // implicit halfedges h = 3f + k (from faces[f][k] to faces[f][(k+1)%3]), an opposite array,
 // undirected edges with their face counts, one outgoing halfedge per vertex, CSR vertex-face and
 // vertex-vertex adjacency, and boundary loops. Works on any face list, including non-manifold and
 // inconsistently oriented ones (then `opposite` is -1 on edges that do not have exactly 2 faces).
-// Used by analysis/validation here and by every later stage that walks the mesh (§3.5 onwards).
+// Every topology check builds on it: analysis and validation (mesh/analysis.h, validate.h), the
+// boundary loops of hole filling (mesh/holes.h), the progressive mesh's closed genus-0 check and
+// its initial vertex-face lists (§3.5), and every later stage that walks the mesh.
 #pragma once
 
 #include <array>
@@ -33,7 +36,8 @@ struct Connectivity {
   /// CSR vertex -> incident faces: faces of v are vf_faces[vf_offsets[v] .. vf_offsets[v+1]),
   /// in increasing face order; each face listed once per distinct vertex. #V+1 offsets.
   std::vector<Index> vf_offsets = {}, vf_faces = {};
-  /// CSR vertex -> neighbour vertices (one per undirected edge), ascending. #V+1 offsets.
+  /// CSR vertex -> neighbour vertices (one per undirected edge), ascending. #V+1 offsets
+  /// (empty without ConnectivityOptions::vertex_neighbours, and so is valence()).
   std::vector<Index> vv_offsets = {}, vv_vertices = {};
   /// Boundary loops as sequences of boundary halfedges (each `to` is the next one's `from`),
   /// in the order of their smallest halfedge. On non-manifold boundaries a walk picks the
@@ -53,7 +57,14 @@ struct Connectivity {
   Index valence(Index v) const { return vv_offsets[v + 1] - vv_offsets[v]; }
 };
 
+/// What to build beyond the halfedges, edges, vertex halfedges and vertex-face lists (callers that
+/// only check topology skip the rest).
+struct ConnectivityOptions {
+  bool vertex_neighbours = true;  ///< vv_offsets / vv_vertices
+  bool boundary_loops = true;     ///< boundary_loops
+};
+
 /// Builds the connectivity of `mesh`. Throws InvalidInput if a face index is out of range.
-Connectivity build_connectivity(const Mesh& mesh);
+Connectivity build_connectivity(const Mesh& mesh, const ConnectivityOptions& options = {});
 
 }  // namespace globe

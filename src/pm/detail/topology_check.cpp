@@ -10,10 +10,6 @@
 namespace globe::detail {
 namespace {
 
-inline int slot_of(const Face& f, Index v) {
-  return f[0] == v ? 0 : (f[1] == v ? 1 : 2);
-}
-
 Index find_root(std::vector<Index>& parent, Index x) {
   while (parent[x] != x) {
     parent[x] = parent[parent[x]];
@@ -24,7 +20,7 @@ Index find_root(std::vector<Index>& parent, Index x) {
 
 }  // namespace
 
-void require_closed_genus0(const Mesh& mesh) {
+Connectivity require_closed_genus0(const Mesh& mesh) {
   const std::string name = mesh.name.empty() ? std::string("mesh") : mesh.name;
   auto fail = [&](const std::string& why) { throw_invalid_input(name + ": " + why); };
   const Index nv = mesh.n_vertices();
@@ -43,36 +39,25 @@ void require_closed_genus0(const Mesh& mesh) {
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
       fail("face " + std::to_string(f) + " repeats a vertex (degenerate face)");
   }
-  // Vertex -> faces in CSR form.
-  std::vector<Index> start(nv + 1, 0), list(3 * static_cast<std::size_t>(nf));
-  for (const Face& t : mesh.faces)
-    for (Index v : t) ++start[v + 1];
-  for (Index v = 0; v < nv; ++v) {
-    if (start[v + 1] == 0) fail("vertex " + std::to_string(v) + " is not used by any face");
-    start[v + 1] += start[v];
-  }
-  {
-    std::vector<Index> fill(start.begin(), start.end() - 1);
-    for (Index f = 0; f < nf; ++f)
-      for (Index v : mesh.faces[f]) list[fill[v]++] = f;
-  }
-  auto next_in = [&](Index f, Index v) {
-    const Face& t = mesh.faces[f];
-    return t[(slot_of(t, v) + 1) % 3];
-  };
+  // Indices are in range and faces proper: the core's halfedges are all real edges, and its
+  // vertex-face lists hold each face once per corner.
+  Connectivity c = build_connectivity(mesh, {.vertex_neighbours = false, .boundary_loops = false});
+  for (Index v = 0; v < nv; ++v)
+    if (c.vf_offsets[v + 1] == c.vf_offsets[v])
+      fail("vertex " + std::to_string(v) + " is not used by any face");
+  // A halfedge a -> b is bad unless it is the only a -> b and at most one b -> a exists: its
+  // edge has one halfedge (a boundary) or two in opposite directions.
   Index boundary = 0, bad_edges = 0, first_bad = -1;
-  for (Index f = 0; f < nf; ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const Index a = mesh.faces[f][k], b = mesh.faces[f][(k + 1) % 3];
-      int same = 0, opposite = 0;
-      for (Index i = start[a]; i < start[a + 1]; ++i) same += next_in(list[i], a) == b;
-      for (Index i = start[b]; i < start[b + 1]; ++i) opposite += next_in(list[i], b) == a;
-      if (same != 1 || opposite > 1) {
-        ++bad_edges;
-        if (first_bad < 0) first_bad = a;
-      } else if (opposite == 0) {
-        ++boundary;
-      }
+  const Index nh = 3 * nf;
+  for (Index h = 0; h < nh; ++h) {
+    const Index count = c.edge_face_count[c.halfedge_edge[h]];
+    const bool bad = count > 2 || (count == 2 && Connectivity::from(mesh, c.opposite[h]) ==
+                                                     Connectivity::from(mesh, h));
+    if (bad) {
+      ++bad_edges;
+      if (first_bad < 0) first_bad = Connectivity::from(mesh, h);
+    } else if (count == 1) {
+      ++boundary;
     }
   }
   if (bad_edges > 0)
@@ -82,21 +67,16 @@ void require_closed_genus0(const Mesh& mesh) {
   if (boundary > 0)
     fail(std::to_string(boundary) +
          " boundary edges: the progressive mesh needs a closed mesh (fill the holes first)");
-  // Vertex manifoldness: the faces around each vertex form a single fan.
+  // Vertex manifoldness: rotating about v (h -> opposite(prev(h))) from one outgoing halfedge
+  // visits all of v's faces only if they form a single fan.
   for (Index v = 0; v < nv; ++v) {
-    const Index deg = start[v + 1] - start[v];
-    Index f = list[start[v]];
-    Index steps = 0;
+    const Index deg = c.vf_offsets[v + 1] - c.vf_offsets[v];
+    const Index h0 = c.vertex_halfedge[v];
+    Index h = h0, steps = 0;
     do {
-      const Face& t = mesh.faces[f];
-      const Index b = t[(slot_of(t, v) + 2) % 3];
-      Index g = -1;
-      for (Index i = start[v]; i < start[v + 1]; ++i)
-        if (next_in(list[i], v) == b) g = list[i];
-      f = g;
+      h = c.opposite[Connectivity::prev(h)];
       ++steps;
-      if (g < 0) break;
-    } while (f != list[start[v]] && steps <= deg);
+    } while (h != h0 && steps <= deg);
     if (steps != deg)
       fail("vertex " + std::to_string(v) +
            " is non-manifold (its faces form several fans); split it first");
@@ -118,6 +98,7 @@ void require_closed_genus0(const Mesh& mesh) {
     const long long genus = (2 - euler) / 2;
     fail("genus " + std::to_string(genus) + ": spherical parametrization needs genus 0");
   }
+  return c;
 }
 
 }  // namespace globe::detail
