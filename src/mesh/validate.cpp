@@ -388,7 +388,9 @@ PreparedMesh prepare_pipeline_input(const Mesh& input, const PipelineInputOption
                           " for a consistent orientation");
     }
   }
-  out.info = analyze_mesh(r);
+  // A mesh the entry left as it was (the common case: a valid file) was analysed at the start;
+  // its topology is not built a second time.
+  out.info = r.faces == input.faces && r.positions == input.positions ? info : analyze_mesh(r);
   out.seconds = timer.seconds();
   return out;
 }
