@@ -46,8 +46,15 @@ bool MeshInfo::is_closed_genus0() const {
 
 MeshInfo analyze_mesh(const Mesh& mesh) {
   Stopwatch timer;
-  MeshInfo info;
   const Connectivity c = build_connectivity(mesh);
+  MeshInfo info = analyze_mesh(mesh, c);
+  info.seconds = timer.seconds();
+  return info;
+}
+
+MeshInfo analyze_mesh(const Mesh& mesh, const Connectivity& c) {
+  Stopwatch timer;
+  MeshInfo info;
   const Index nv = mesh.n_vertices(), nf = mesh.n_faces(), ne = c.n_edges();
   info.vertices = nv;
   info.faces = nf;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <string>
 
@@ -218,7 +219,10 @@ PreparedMesh prepare_pipeline_input(const Mesh& input, const PipelineInputOption
   std::iota(w.origin.begin(), w.origin.end(), 0);
   w.alive.assign(input.faces.size(), 1);
 
-  MeshInfo info = analyze_mesh(w.mesh);  // also range-checks the indices
+  // Built once (it also range-checks the indices): the analysis and, when the entry changes
+  // nothing, the orientation pass below read it.
+  std::optional<Connectivity> input_connectivity = build_connectivity(w.mesh);
+  MeshInfo info = analyze_mesh(w.mesh, *input_connectivity);
 
   auto current_info = [&]() {
     std::vector<Index> ids;
@@ -345,7 +349,9 @@ PreparedMesh prepare_pipeline_input(const Mesh& input, const PipelineInputOption
 
   // Orientation: make it consistent (BFS over 2-face edges), then outward for closed meshes.
   {
-    const Connectivity c = build_connectivity(r);
+    const bool as_input = r.faces == input.faces && r.positions == input.positions;
+    const Connectivity c = as_input ? std::move(*input_connectivity) : build_connectivity(r);
+    input_connectivity.reset();
     const Index nf = r.n_faces();
     std::vector<signed char> flip(nf, -1);
     std::queue<Index> queue;

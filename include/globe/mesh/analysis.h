@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "globe/mesh/connectivity.h"
 #include "globe/mesh/mesh.h"
 
 namespace globe {
@@ -53,5 +54,9 @@ struct MeshInfo {
 /// Analyzes the raw face list (no repair). O(F·valence). Throws InvalidInput if a face index is
 /// out of range.
 MeshInfo analyze_mesh(const Mesh& mesh);
+
+/// The same on `connectivity` = build_connectivity(mesh) (all parts) built by the caller, so a
+/// caller that also walks the mesh builds its topology once.
+MeshInfo analyze_mesh(const Mesh& mesh, const Connectivity& connectivity);
 
 }  // namespace globe
