@@ -1,13 +1,18 @@
 // Internal: projected-Newton steps on all vertices at once (an addition to the paper's
 // one-vertex-at-a-time relaxation, which converges slowly on smooth, low-frequency distortion).
-// Per-face 6×6 Hessians of the stretch energy in tangent coordinates (finite differences of a
-// frozen quadrature, 10 evaluations per face thanks to rotation invariance), projected to
-// positive semi-definite in chord space (3×3), assembled into a fixed sparse pattern and solved
-// by a supernodal Cholesky (CHOLMOD; nested-dissection order of the vertex graph on large
-// levels). The step is backtracked until every spherical triangle stays positive, the
-// spherical area stays 4π and the energy decreases (Armijo), so the map stays an embedding.
-// (Measured and dropped: reusing a level's first factor to precondition CG on later steps —
-// 20 CG iterations did not reach 1e-2 and the steps were worse than fresh factorizations.)
+// Three parts:
+//   assembly (newton_assembly.h): per-face 6×6 Hessians of the stretch energy in tangent
+//     coordinates (finite differences of a frozen quadrature along the face's three shape
+//     directions, 10 evaluations thanks to rotation invariance), projected to positive
+//     semi-definite in chord space (3×3), scatter-added into a fixed sparse pattern;
+//   solve (newton_solve.h): supernodal Cholesky (CHOLMOD; nested-dissection order of the
+//     vertex graph on large levels), symbolic analysis once per level;
+//   line search (newton_line_search.h): backtracked until every spherical triangle stays
+//     positive, the spherical area stays 4π and the energy decreases (Armijo), so the map stays
+//     an embedding.
+// Measured and dropped (bench/RESULTS.md): CG preconditioned by a level's first factor, lagged
+// factorizations (Shamanskii), the absolute-value eigenvalue projection, the 6×6 clamp at the
+// default effort.
 #pragma once
 
 #include <cstdint>
@@ -51,73 +56,37 @@ struct GlobalNewtonOptions {
   double relative_tolerance = 1e-4;
   int threads = 1;
   /// Line searches on the quadrature planned at the step's start (smooth along the step)
-  /// instead of the adaptive one, which jumps (global_newton.cpp); off = the adaptive one.
+  /// instead of the adaptive one, which jumps (PaperPieces integration only; the exact integral
+  /// has no plans); the plans are kept for the rest of the call once a step gains < 1e-3.
   bool smooth_line_search = false;
-  /// ... and, once a step lowers the energy by less than this fraction, the plans are kept for
-  /// the rest of the call.
-  double freeze_plans_below = 1e-3;
-  /// Face Hessians from 10 energy evaluations (rotation invariance, see global_newton.cpp)
-  /// instead of 28; only without a metric.
-  bool reduced_hessian = true;
-  /// With reduced_hessian: project each face Hessian to positive semi-definite in chord space
-  /// (a 3×3 eigen-decomposition, the triangle's rotation directions dropped) instead of
-  /// clamping the eigenvalues of the full 6×6 (global_newton.cpp).
+  /// Project each face Hessian to positive semi-definite in chord space (a 3×3
+  /// eigen-decomposition, the triangle's rotation directions dropped) instead of clamping the
+  /// eigenvalues of the full 6×6 (newton_assembly.cpp).
   bool chord_space_projection = true;
   /// Systems with at least this many free vertices are factorized in a nested-dissection
   /// order of the vertex graph (METIS) instead of CHOLMOD's AMD: less fill on surface meshes
   /// (igea's final level 2.6× fewer flops); below it the ordering costs more than it saves.
   int nested_dissection_vertices = 8192;
-  /// Once a step lowers the energy by less than this fraction, every fresh step first tries
-  /// the energy's own (unprojected) assembled Hessian plus exact_shift·‖g‖·I, and falls back
-  /// to the projected one when that is not positive definite (0 = projected only). The
-  /// projected Hessian drops each face's indefinite part, which cancels only in the sum, so
-  /// with it alone Newton converges linearly (docs/robustness.md, "What reproducible does").
+  /// Once a step lowers the energy by less than this fraction, every step first tries the
+  /// energy's own (unprojected) assembled Hessian plus a Levenberg-Marquardt shift ∝ ‖g‖ with
+  /// the rotations pinned, and falls back to the projected one where that is not positive
+  /// definite (0 = projected only). The projected Hessian drops each face's indefinite part,
+  /// which cancels only in the sum, so with it alone Newton converges linearly
+  /// (docs/robustness.md, "What reproducible does").
   double exact_hessian_below = 0.0;
-  /// Levenberg-Marquardt shift of the exact Hessian, in units of the gradient's norm (the
-  /// rotations are pinned, so the shift need not cover them and can be small enough to keep
-  /// Newton quadratic). Where the shifted Hessian is not positive definite, the shift is raised
-  /// by 10× up to exact_shift_raises times before the step falls back to the projected Hessian.
-  double exact_shift = 0.01;
-  int exact_shift_raises = 2;
-  /// Polish: once the projected steps meet the stop rule, go on with exact-Hessian steps
-  /// (exact_hessian_below's, from then on) until the relative Newton decrement of an exact
-  /// step is below polish_decrement — Newton's quadratic end, which pins the minimum to ~1e-8
-  /// where the projected steps' linear end leaves it ~1e-5 loose (docs/robustness.md). Steps
-  /// count against max_iterations.
+  /// Polish: once the projected steps meet the stop rule, go on with exact-Hessian steps until
+  /// the relative Newton decrement of an exact step is at the energy's rounding level —
+  /// Newton's quadratic end, which pins the minimum to ~1e-8 where the projected steps' linear
+  /// end leaves it ~1e-5 loose (docs/robustness.md). Steps count against max_iterations.
   bool polish = false;
-  double polish_decrement = 1e-14;
-  /// ... and while polishing, a projected step (where the exact Hessian is not positive
-  /// definite) stops only when it gains less than this fraction.
-  double polish_tolerance = 1e-10;
-  /// Exact steps taken after the decrement fell below polish_decrement (their gains are below
-  /// the energy's rounding, so they are accepted unless they visibly raise it): each squares
-  /// the distance to the minimum once more.
-  int polish_extra_steps = 2;
-  /// After an accepted full step, try 2, 4, 8 times as long while the energy keeps falling.
-  bool extrapolate = true;
-  /// When the full step flips a triangle: bisection steps on feasibility alone for the longest
-  /// feasible step, 0.9 of which is tried before halving (0 = plain halving from 1).
-  int feasible_bisection = 6;
   /// Every line search starts at min(1, 0.9 × the exact longest feasible step: the first root
   /// on (0, 1/0.9] of each face's orientation cubic, min over faces) — a continuous function of
-  /// the input — instead of "1 if feasible, else the feasibility bisection", whose 1/64 grid
-  /// makes the step jump between inputs that differ in the last bits (feasible_bisection is
-  /// then unused).
+  /// the input — instead of "1 if feasible, else a feasibility bisection", whose 1/64 grid makes
+  /// the step jump between inputs that differ in the last bits.
   bool exact_max_step = false;
   /// > 0: a small gain stops only if the Newton decrement -g·d is also below this multiple of
   /// the tolerance (relative), even after a full step.
   double decrement_stop = 0.0;
-  /// Steps in a row (at most) that reuse the last factorization with a new gradient (0 =
-  /// refactor at every step: plain projected Newton, the default). Measured at 3 (default
-  /// effort): bunny -6 % CPU at 0.7158 instead of 0.7160, but cow 0.4356 -> 0.4336 and horse
-  /// +7 % CPU (stale steps gained only about a third of a fresh one), so it stays off.
-  int max_stale_steps = 0;
-  /// Refactor when a stale step's relative decrease falls below this fraction of the previous
-  /// step's.
-  double stale_slowdown = 0.5;
-  /// A small stale step stops only if the last fresh step gained less than this multiple of
-  /// the tolerance; otherwise one more fresh step decides.
-  double stale_stop_factor = 4.0;
 };
 
 struct GlobalNewtonStats {
