@@ -3,11 +3,14 @@
 // energy of a radial map of an ellipsoid, keep it an embedding, and reach the same minimum.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
 #include "../../src/sphere/detail/global_newton.h"
+#include "../../src/sphere/detail/newton_assembly.h"
+#include "../../src/sphere/detail/tangent_basis.h"
 #include "bent_ellipsoid.h"
 #include "globe/mesh/shapes.h"
 #include "globe/sphere/stretch.h"
@@ -193,6 +196,45 @@ TEST(GlobalNewton, PreparedSystemInAnotherNumberingGivesTheSameSteps) {
   EXPECT_GE(b.stats.factorizations, 2);
   EXPECT_EQ(a.stats.iterations, b.stats.iterations);
   for (Index i = 0; i < nv; ++i) ASSERT_EQ(b.sphere[i], a.sphere[to_original[i]]) << i;
+}
+
+// The face Hessian from 10 evaluations along the triangle's shape directions (rotation
+// invariance, newton_assembly.cpp) against the plain 28-evaluation differences in the six tangent
+// coordinates: the same gradient and Hessian to the differences' accuracy on a well-shaped
+// triangle, needles (apex angles of 5° and 1.2°, which the earlier canonical-triangle reduction
+// could not take), a right angle, an angle of 115° and a large triangle.
+TEST(GlobalNewton, ShapeDirectionHessianMatchesTheSixCoordinateOne) {
+  const Vec3 p[3] = {Vec3(0.0, 0.0, 0.0), Vec3(0.31, 0.02, 0.0), Vec3(0.12, 0.27, 0.05)};
+  auto needle = [](double apex_deg) {
+    const double half = 0.2 * std::tan(0.5 * apex_deg * M_PI / 180.0);
+    return std::array<Vec3, 3>{Vec3(1.0, -half, 0.0), Vec3(1.0, half, 0.0), Vec3(1.0, 0.0, 0.2)};
+  };
+  auto obtuse = [](double angle_deg) {  // the angle at the third corner
+    const double height = 0.2 * std::tan(0.5 * (M_PI - angle_deg * M_PI / 180.0));
+    return std::array<Vec3, 3>{Vec3(1.0, -0.2, 0.0), Vec3(1.0, 0.2, 0.0), Vec3(1.0, 0.0, height)};
+  };
+  const std::vector<std::array<Vec3, 3>> triangles = {
+      {Vec3(1.0, 0.05, 0.0), Vec3(0.98, 0.25, 0.1), Vec3(0.9, 0.1, 0.3)},
+      needle(5.0),
+      needle(1.2),
+      obtuse(90.0),
+      obtuse(115.0),
+      {Vec3(1.0, 0.0, 0.0), Vec3(0.2, 1.0, 0.1), Vec3(0.3, 0.2, 1.0)},
+  };
+  StretchOptions stretch;
+  for (const auto& tri : triangles) {
+    Vec3 s[3], u[3], w[3];
+    for (int i = 0; i < 3; ++i) s[i] = tri[i].normalized();
+    if (s[0].dot(s[1].cross(s[2])) < 0.0) std::swap(s[0], s[1]);
+    for (int i = 0; i < 3; ++i) detail::tangent_basis(s[i], u[i], w[i]);
+    detail::Vec6 g_shape, g_full;
+    detail::Mat6 h_shape, h_full;
+    ASSERT_TRUE(
+        detail::face_derivatives(p, s, u, w, 1.0, stretch, nullptr, true, g_shape, h_shape));
+    ASSERT_TRUE(detail::face_derivatives(p, s, u, w, 1.0, stretch, nullptr, false, g_full, h_full));
+    EXPECT_LT((g_shape - g_full).norm(), 1e-6 * g_full.norm());
+    EXPECT_LT((h_shape - h_full).norm(), 2e-3 * h_full.norm());
+  }
 }
 
 }  // namespace

@@ -254,6 +254,21 @@ bool face_derivatives_shape(const FaceEnergy& e, const ChordDerivatives& cd, dou
   return project_chord_space(J, M, H);
 }
 
+// A cap: the planar triangle through the three points has an angle above 120°. Two of its
+// chords then change almost together, the shape directions get long against the chord changes
+// they make, and the fourth-order terms of the differences dominate (Hessian error 2.5e-3 at
+// 120°, 1.5e-2 at 140°, 0.1 at 160°; needles stay at 1e-6 against the 28 evaluations): caps take
+// the 28-evaluation path.
+constexpr double kCapCosine = -0.5;
+
+bool is_cap(const Vec3 s[3]) {
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 a = s[(k + 1) % 3] - s[k], b = s[(k + 2) % 3] - s[k];
+    if (a.dot(b) < kCapCosine * a.norm() * b.norm()) return true;
+  }
+  return false;
+}
+
 // Projected Newton on the whole 6×6: its eigenvalues clamped positive.
 void clamp_eigenvalues(Mat6& H) {
   Eigen::SelfAdjointEigenSolver<Mat6> es(H);
@@ -351,6 +366,16 @@ void assign_face_slots(Pattern& p, const std::vector<Face>& faces, Index nf,
   }
 }
 
+bool face_derivatives(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
+                      double weight, const StretchOptions& stretch, const FaceMetric* metric,
+                      bool shape, Vec6& g, Mat6& H) {
+  const FaceEnergy e(p, s, u, w, weight, stretch, metric);
+  const double h = step_length(s, false);
+  if (shape && !metric && !is_cap(s))
+    return face_derivatives_shape(e, ChordDerivatives(s, u, w), h, g, H, false, nullptr, false);
+  return face_derivatives_full(e, h, g, H, false);
+}
+
 NewtonAssembler::NewtonAssembler(Index n_faces)
     : grad_(std::min<Index>(n_faces, kChunk)), hess_(std::min<Index>(n_faces, kChunk)) {}
 
@@ -368,8 +393,9 @@ void NewtonAssembler::face_terms(const AssemblyInput& in, Index f, Index c0) {
   Vec6& g = grad_[f - c0];
   Mat6& H = hess_[f - c0];
   Mat6* hx = in.exact ? &hess_exact_[f - c0] : nullptr;
-  bool ok = !metric && face_derivatives_shape(e, ChordDerivatives(s, u, w), h, g, H,
-                                              in.chord_projection, hx, in.exact);
+  bool ok = !metric && !is_cap(s) &&
+            face_derivatives_shape(e, ChordDerivatives(s, u, w), h, g, H, in.chord_projection, hx,
+                                   in.exact);
   if (ok && in.chord_projection) return;
   if (!ok) ok = face_derivatives_full(e, h, g, H, in.exact);
   if (!ok) {

@@ -41,6 +41,15 @@ void assign_face_slots(Pattern& p, const std::vector<Face>& faces, Index nf,
 /// triangle flips (its energy has a pole there). Not positive for a triangle that is not positive.
 double flip_distance(const Vec3 s[3]);
 
+/// Gradient g and unprojected Hessian H of one face's weighted energy in the tangent coordinates
+/// x (q_i = normalize(s_i + x_2i u_i + x_2i+1 w_i); u_i, w_i an orthonormal frame ⊥ s_i) at
+/// x = 0: along the three shape directions (shape = true, no metric, no angle above 120°) or by
+/// the 28-evaluation differences. False where the energy is not finite nearby (or the shape
+/// directions do not exist). What assemble uses before projecting, exposed for tests.
+bool face_derivatives(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
+                      double weight, const StretchOptions& stretch, const FaceMetric* metric,
+                      bool shape, Vec6& g, Mat6& H);
+
 /// One Newton system's inputs: the map, its tangent frames (U[v], W[v] ⊥ sphere[v]) and how to
 /// differentiate.
 struct AssemblyInput {
