@@ -87,30 +87,6 @@ TEST(GlobalNewton, OrderingsAndProjectionsReachTheSameMinimum) {
   EXPECT_NEAR(a.stats.energy_after, c.stats.energy_after, 1e-5 * a.stats.energy_after);
 }
 
-// exact_max_step (docs/robustness.md) starts every line search at min(1, 0.9 × the
-// exact longest step keeping all triangles positive); with the decrement stop it keeps the map an
-// embedding and reaches the minimum the default line search reaches.
-TEST(GlobalNewton, ExactMaxStepKeepsAnEmbeddingAndReachesTheSameMinimum) {
-  const Mesh m = test::bent_ellipsoid(3);  // 642 vertices
-  const detail::GlobalNewtonOptions base = serial(60, 1e-8);
-  detail::GlobalNewtonOptions exact = base;
-  exact.exact_max_step = true;
-  exact.decrement_stop = 2.0;
-  // Seen from (0, 0, 0.8): most of the mesh crowds into a small cap, and full Newton steps flip.
-  const Vec3 shift(0.0, 0.0, 0.8);
-  const NewtonRun a = run(m, base, nullptr, nullptr, shift);
-  const NewtonRun b = run(m, exact, nullptr, nullptr, shift);
-  std::printf("default %d steps %.15g; exact max step %d steps (%d limited) %.15g\n",
-              a.stats.iterations, a.stats.energy_after, b.stats.iterations, b.stats.limited_steps,
-              b.stats.energy_after);
-  EXPECT_GT(b.stats.limited_steps, 0);
-  EXPECT_LT(b.stats.energy_after, 0.9 * b.stats.energy_before);
-  for (const Face& f : m.faces)
-    ASSERT_TRUE(
-        is_positive_spherical_triangle(b.sphere[f[0]], b.sphere[f[1]], b.sphere[f[2]], 0.0));
-  EXPECT_NEAR(a.stats.energy_after, b.stats.energy_after, 1e-6 * a.stats.energy_after);
-}
-
 // The projected Hessian converges only linearly, because each face's clamped indefinite part
 // cancels only in the sum (docs/robustness.md); the exact end phase (exact_hessian_below: the
 // unprojected assembled Hessian + 0.01‖g‖·I with the rotations pinned, central mixed

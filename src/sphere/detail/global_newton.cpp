@@ -176,7 +176,6 @@ bool NewtonRun::small_gain(double rel, double t, double slope, bool exact_step,
     return exact_step ? rounding_level_steps_ > kPolishExtraSteps : rel < kPolishTolerance;
   const double tol = options_.relative_tolerance;
   if (rel >= tol) return false;
-  if (options_.decrement_stop > 0.0) return -slope < options_.decrement_stop * tol * ecur_;
   return t == 1.0 || -slope < tol * ecur_;
 }
 
@@ -240,10 +239,8 @@ bool NewtonRun::step() {
   li.energy = [&](const Vec3* s) { return energy(s); };
   NewtonLineSearch search(li);
   const bool rounding_level = polishing_ && exact_step && -slope < kPolishDecrement * ecur_;
-  const LineSearchResult ls =
-      search.search(ecur_, slope, options_.exact_max_step, !exact_step, rounding_level, cand_);
+  const LineSearchResult ls = search.search(ecur_, slope, !exact_step, rounding_level, cand_);
   st_.seconds_line_search += ls_watch.seconds();
-  if (ls.limited) ++st_.limited_steps;
   if (!ls.accepted) {
     skip_exact_ = exact_step;  // retry this point with the projected Hessian
     return exact_step;

@@ -79,14 +79,6 @@ struct GlobalNewtonOptions {
   /// Newton's quadratic end, which pins the minimum to ~1e-8 where the projected steps' linear
   /// end leaves it ~1e-5 loose (docs/robustness.md). Steps count against max_iterations.
   bool polish = false;
-  /// Every line search starts at min(1, 0.9 × the exact longest feasible step: the first root
-  /// on (0, 1/0.9] of each face's orientation cubic, min over faces) — a continuous function of
-  /// the input — instead of "1 if feasible, else a feasibility bisection", whose 1/64 grid makes
-  /// the step jump between inputs that differ in the last bits.
-  bool exact_max_step = false;
-  /// > 0: a small gain stops only if the Newton decrement -g·d is also below this multiple of
-  /// the tolerance (relative), even after a full step.
-  double decrement_stop = 0.0;
 };
 
 struct GlobalNewtonStats {
@@ -94,7 +86,6 @@ struct GlobalNewtonStats {
   int factorizations = 0;
   int exact_attempts = 0;  ///< factorizations of the unprojected Hessian (exact_hessian_below)
   int exact_failures = 0;  ///< ... that were not positive definite
-  int limited_steps = 0;   ///< exact_max_step: line searches that started below t = 1
   double energy_before = 0.0;
   double energy_after = 0.0;
   double seconds_hessian = 0.0;

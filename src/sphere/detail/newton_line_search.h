@@ -1,8 +1,8 @@
 // Internal: the line search of the all-vertex Newton step (global_newton.h). A trial point moves
 // every free vertex along its tangent step and renormalizes; it is feasible when every spherical
 // triangle stays positive and the spherical area stays 4π (still an embedding), and accepted by
-// Armijo's rule on the energy. An accepted full step is extrapolated (the clamped Hessians
-// overestimate the curvature), an infeasible one shortened to just inside the first flip.
+// Armijo's rule on the energy. An accepted full step is extrapolated (where the projected
+// Hessians overestimate the curvature), an infeasible one shortened to just inside the first flip.
 #pragma once
 
 #include <functional>
@@ -11,11 +11,6 @@
 #include "globe/core/types.h"
 
 namespace globe::detail {
-
-/// The first t in (0, reach] where det[p0 + t d0, p1 + t d1, p2 + t d2] (a cubic in t) reaches
-/// 0; +inf if it stays positive on [0, reach], 0 if it is not positive at t = 0. Bisection to full
-/// precision on the cubic's monotone pieces: a continuous function of the points and the step.
-double first_flip(const Vec3 p[3], const Vec3 d[3], double reach);
 
 struct LineSearchInput {
   const std::vector<Face>* faces = nullptr;
@@ -33,26 +28,24 @@ struct LineSearchInput {
 
 struct LineSearchResult {
   bool accepted = false;
-  double t = 0.0;        ///< the accepted step length
-  double energy = 0.0;   ///< its energy
-  bool limited = false;  ///< the first step tried was below 1 (exact_max_step)
+  double t = 0.0;       ///< the accepted step length
+  double energy = 0.0;  ///< its energy
 };
 
 /// Backtracking line search from energy e0 along a descent direction with slope g·D < 0.
-/// exact_max_step: start at min(1, 0.9 × the longest feasible step); otherwise at 1, or 0.9 of a
-/// feasibility bisection when the full step is infeasible. extrapolate: try 2, 4, 8 × an accepted
-/// full step. rounding_level: accept a full step unless it visibly raises the energy (Armijo
-/// cannot see gains at the energy's rounding). The accepted map is written to `out`.
+/// Starts at 1, or at 0.9 of a feasibility bisection when the full step is infeasible. extrapolate:
+/// try 2, 4, 8 × an accepted full step. rounding_level: accept a full step unless it visibly raises
+/// the energy (Armijo cannot see gains at the energy's rounding). The accepted map is written to
+/// `out`.
 class NewtonLineSearch {
  public:
   explicit NewtonLineSearch(const LineSearchInput& in);
-  LineSearchResult search(double e0, double slope, bool exact_max_step, bool extrapolate,
-                          bool rounding_level, std::vector<Vec3>& out);
+  LineSearchResult search(double e0, double slope, bool extrapolate, bool rounding_level,
+                          std::vector<Vec3>& out);
 
  private:
   bool feasible(double t, std::vector<Vec3>& out);
   double trial(double t, std::vector<Vec3>& out);
-  double longest_feasible_step();
   const LineSearchInput& in_;
   std::vector<double> face_value_;
   std::vector<Vec3> spare_;
