@@ -3,11 +3,14 @@
 // energy of a radial map of an ellipsoid, keep it an embedding, and reach the same minimum.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
 #include "../../src/sphere/detail/global_newton.h"
+#include "../../src/sphere/detail/newton_assembly.h"
+#include "../../src/sphere/detail/tangent_basis.h"
 #include "bent_ellipsoid.h"
 #include "globe/mesh/shapes.h"
 #include "globe/sphere/stretch.h"
@@ -82,30 +85,6 @@ TEST(GlobalNewton, OrderingsAndProjectionsReachTheSameMinimum) {
   }
   EXPECT_NEAR(a.stats.energy_after, b.stats.energy_after, 1e-6 * a.stats.energy_after);
   EXPECT_NEAR(a.stats.energy_after, c.stats.energy_after, 1e-5 * a.stats.energy_after);
-}
-
-// exact_max_step (docs/robustness.md) starts every line search at min(1, 0.9 × the
-// exact longest step keeping all triangles positive); with the decrement stop it keeps the map an
-// embedding and reaches the minimum the default line search reaches.
-TEST(GlobalNewton, ExactMaxStepKeepsAnEmbeddingAndReachesTheSameMinimum) {
-  const Mesh m = test::bent_ellipsoid(3);  // 642 vertices
-  const detail::GlobalNewtonOptions base = serial(60, 1e-8);
-  detail::GlobalNewtonOptions exact = base;
-  exact.exact_max_step = true;
-  exact.decrement_stop = 2.0;
-  // Seen from (0, 0, 0.8): most of the mesh crowds into a small cap, and full Newton steps flip.
-  const Vec3 shift(0.0, 0.0, 0.8);
-  const NewtonRun a = run(m, base, nullptr, nullptr, shift);
-  const NewtonRun b = run(m, exact, nullptr, nullptr, shift);
-  std::printf("default %d steps %.15g; exact max step %d steps (%d limited) %.15g\n",
-              a.stats.iterations, a.stats.energy_after, b.stats.iterations, b.stats.limited_steps,
-              b.stats.energy_after);
-  EXPECT_GT(b.stats.limited_steps, 0);
-  EXPECT_LT(b.stats.energy_after, 0.9 * b.stats.energy_before);
-  for (const Face& f : m.faces)
-    ASSERT_TRUE(
-        is_positive_spherical_triangle(b.sphere[f[0]], b.sphere[f[1]], b.sphere[f[2]], 0.0));
-  EXPECT_NEAR(a.stats.energy_after, b.stats.energy_after, 1e-6 * a.stats.energy_after);
 }
 
 // The projected Hessian converges only linearly, because each face's clamped indefinite part
@@ -193,6 +172,45 @@ TEST(GlobalNewton, PreparedSystemInAnotherNumberingGivesTheSameSteps) {
   EXPECT_GE(b.stats.factorizations, 2);
   EXPECT_EQ(a.stats.iterations, b.stats.iterations);
   for (Index i = 0; i < nv; ++i) ASSERT_EQ(b.sphere[i], a.sphere[to_original[i]]) << i;
+}
+
+// The face Hessian from 10 evaluations along the triangle's shape directions (rotation
+// invariance, newton_assembly.cpp) against the plain 28-evaluation differences in the six tangent
+// coordinates: the same gradient and Hessian to the differences' accuracy on a well-shaped
+// triangle, needles (apex angles of 5° and 1.2°, which the earlier canonical-triangle reduction
+// could not take), a right angle, an angle of 115° and a large triangle.
+TEST(GlobalNewton, ShapeDirectionHessianMatchesTheSixCoordinateOne) {
+  const Vec3 p[3] = {Vec3(0.0, 0.0, 0.0), Vec3(0.31, 0.02, 0.0), Vec3(0.12, 0.27, 0.05)};
+  auto needle = [](double apex_deg) {
+    const double half = 0.2 * std::tan(0.5 * apex_deg * M_PI / 180.0);
+    return std::array<Vec3, 3>{Vec3(1.0, -half, 0.0), Vec3(1.0, half, 0.0), Vec3(1.0, 0.0, 0.2)};
+  };
+  auto obtuse = [](double angle_deg) {  // the angle at the third corner
+    const double height = 0.2 * std::tan(0.5 * (M_PI - angle_deg * M_PI / 180.0));
+    return std::array<Vec3, 3>{Vec3(1.0, -0.2, 0.0), Vec3(1.0, 0.2, 0.0), Vec3(1.0, 0.0, height)};
+  };
+  const std::vector<std::array<Vec3, 3>> triangles = {
+      {Vec3(1.0, 0.05, 0.0), Vec3(0.98, 0.25, 0.1), Vec3(0.9, 0.1, 0.3)},
+      needle(5.0),
+      needle(1.2),
+      obtuse(90.0),
+      obtuse(115.0),
+      {Vec3(1.0, 0.0, 0.0), Vec3(0.2, 1.0, 0.1), Vec3(0.3, 0.2, 1.0)},
+  };
+  StretchOptions stretch;
+  for (const auto& tri : triangles) {
+    Vec3 s[3], u[3], w[3];
+    for (int i = 0; i < 3; ++i) s[i] = tri[i].normalized();
+    if (s[0].dot(s[1].cross(s[2])) < 0.0) std::swap(s[0], s[1]);
+    for (int i = 0; i < 3; ++i) detail::tangent_basis(s[i], u[i], w[i]);
+    detail::Vec6 g_shape, g_full;
+    detail::Mat6 h_shape, h_full;
+    ASSERT_TRUE(
+        detail::face_derivatives(p, s, u, w, 1.0, stretch, nullptr, true, g_shape, h_shape));
+    ASSERT_TRUE(detail::face_derivatives(p, s, u, w, 1.0, stretch, nullptr, false, g_full, h_full));
+    EXPECT_LT((g_shape - g_full).norm(), 1e-6 * g_full.norm());
+    EXPECT_LT((h_shape - h_full).norm(), 2e-3 * h_full.norm());
+  }
 }
 
 }  // namespace

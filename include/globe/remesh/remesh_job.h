@@ -37,6 +37,9 @@ struct RemeshJobOptions {
   std::string save_param = {};
   /// Non-empty: write the geometry-image folder there (write_remesh_files) and its report.json.
   std::string output_dir = {};
+  /// The folder's second remesh file beside remesh.ply: remesh.obj (default), .off, .stl, .glb;
+  /// Ply writes remesh.ply alone (`globe remesh --format`).
+  MeshFormat mesh_format = MeshFormat::Obj;
   /// Non-empty (and param_file empty): a pin file; the parametrization made here puts each
   /// listed vertex exactly on its sphere point (pin_sphere_map, sphere/param_job.h), with `pin`.
   std::string pin_file = {};
