@@ -169,7 +169,8 @@ def parametrize(mesh: MeshLike, F: Optional[npt.ArrayLike] = None, *, effort: in
                 reproducible: bool = False, threads: int = 0, seed: int = 1,
                 method: str = "newton", integration: str = "exact",
                 largest_component: bool = False, repair_degenerate: bool = False,
-                hole_weight: float = 0.03, progress: Optional[Progress] = None) -> Parametrization: ...
+                hole_weight: float = 0.03, pin: Optional[Union[str, "os.PathLike[str]"]] = None,
+                progress: Optional[Progress] = None) -> Parametrization: ...
 def remesh(mesh: MeshLike, F: Optional[npt.ArrayLike] = None, *,
            sphere_points: Optional[npt.ArrayLike] = None, domain: str = "octa", n: int = 0,
            map: str = "optimized", split: str = "center", metrics: bool = True,

@@ -44,9 +44,11 @@ the CLI flags), holes are closed (paper §5, their faces weighted by hole_weight
 stretch-minimizing embedding is computed coarse-to-fine. effort 0..5 trades time for quality;
 results do not depend on `threads`. progress(stage: str, fraction: float) is called from time to
 time; returning False cancels (globe.Cancelled). The GIL is released meanwhile.
+pin: a pin file (`globe param --pin`, docs/morph.md "Pin files"): each listed vertex lands exactly
+on its sphere point; report["pin"] has the constraint's statistics.
 Returns a Parametrization: mesh (the closed mesh parametrized), sphere_points (#V, 3) float64,
 stretch_efficiency, ... Raises ValueError with the CLI's message for input that cannot be
-parametrized (not genus 0, several components, non-manifold, degenerate faces).)";
+parametrized or a bad pin file (not genus 0, several components, non-manifold, degenerate faces).)";
 
 inline constexpr const char* remesh =
     R"(Spherical remeshing into a geometry image (paper §4–§5), as `globe remesh` computes it.

@@ -389,7 +389,8 @@ void bind_all(py::module_& m) {
       "parametrize",
       [](py::object mesh, py::object F, int effort, bool reproducible, int threads,
          std::uint64_t seed, const std::string& method, const std::string& integration,
-         bool largest_component, bool repair_degenerate, double hole_weight, py::object progress) {
+         bool largest_component, bool repair_degenerate, double hole_weight, py::object pin,
+         py::object progress) {
         const std::shared_ptr<PyMesh> p = to_mesh(mesh, F);
         SphereParamOptions o;
         o.effort = effort;
@@ -412,6 +413,7 @@ void bind_all(py::module_& m) {
         jo.prepare.repair_degenerate = repair_degenerate;
         o.stretch.hole_face_weight = hole_weight;
         jo.param = o;
+        if (!pin.is_none()) jo.pin_file = py::str(pin).cast<std::string>();
         auto out = std::make_shared<PyParam>();
         out->mesh = std::make_shared<PyMesh>();
         const std::string name = input_name(*p);
@@ -429,7 +431,7 @@ void bind_all(py::module_& m) {
       "effort"_a = param_defaults.effort, "reproducible"_a = param_defaults.reproducible,
       "threads"_a = param_defaults.threads, "seed"_a = param_defaults.seed, "method"_a = "newton",
       "integration"_a = "exact", "largest_component"_a = false, "repair_degenerate"_a = false,
-      "hole_weight"_a = hole_weight_default, "progress"_a = py::none());
+      "hole_weight"_a = hole_weight_default, "pin"_a = py::none(), "progress"_a = py::none());
 
   // ---- geometry images
   py::class_<PyImage, ImagePtr>(m, "GeometryImage", doc::image_class)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import globe
-from conftest import icosphere, run_cli, spherical_area, torus, write_obj
+from conftest import cli_error, icosphere, run_cli, spherical_area, torus, write_obj
 
 N = 32  # small images keep the suite fast; the equalities do not depend on n
 SAMPLES = 20000
@@ -276,3 +276,36 @@ def test_compare_report_is_the_cli_report(spot_path, tmp_path):
     assert mine.keys() == cli.keys()
     assert {k: v for k, v in mine.items() if k != "seconds"} == \
         {k: v for k, v in cli.items() if k != "seconds"}
+
+
+def test_pins_land_exactly_and_match_the_cli(spot_param, spot_path, tmp_path):
+    # Targets: the free map's points of three vertices turned by 0.3 rad about z, which a rigid
+    # turn of the whole map meets, so the constraint is feasible whatever the optimizer does.
+    c, s = np.cos(0.3), np.sin(0.3)
+    R = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+    pinned = [0, 700, 2000]
+    targets = spot_param.sphere_points[pinned] @ R.T
+    pins = tmp_path / "pins.txt"
+    pins.write_text("".join(f"v {v} {t[0]!r} {t[1]!r} {t[2]!r}\n" for v, t in zip(pinned, targets)))
+    param = globe.parametrize(spot_path, pin=pins)
+    S = param.sphere_points
+    V, F = param.mesh
+    np.testing.assert_allclose(S[pinned], targets / np.linalg.norm(targets, axis=1)[:, None],
+                               atol=1e-9, rtol=0)
+    det = np.einsum("ij,ij->i", S[F[:, 0]], np.cross(S[F[:, 1]], S[F[:, 2]]))
+    assert (det > 0).all()
+    cli = json.loads(run_cli("param", spot_path, "-o", tmp_path / "p", "--pin", pins, "--json",
+                             "-q").stdout)
+    assert param.report["pin"].keys() == cli["pin"].keys()
+    assert param.report["pin"]["pins"] == cli["pin"]["pins"]
+    assert [p["vertex"] for p in cli["pin"]["pins"]] == pinned
+    assert param.report["stretch_efficiency"] == cli["stretch_efficiency"]
+
+
+def test_bad_pin_file_raises_the_cli_message(spot_path, tmp_path):
+    pins = tmp_path / "pins.txt"
+    pins.write_text("v 1000000 0 0 1\n")
+    with pytest.raises(ValueError) as e:
+        globe.parametrize(spot_path, pin=pins)
+    assert str(e.value) == cli_error("param", spot_path, "-o", tmp_path / "p", "--pin", pins, "-q")
+    assert "out of range" in str(e.value)
