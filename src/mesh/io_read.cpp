@@ -1048,7 +1048,7 @@ MeshFormat format_from_extension(const fs::path& path) {
   if (ext == ".ply") return MeshFormat::Ply;
   if (ext == ".stl") return MeshFormat::Stl;
   if (ext == ".glb") return MeshFormat::Glb;
-  throw_invalid_input(path.string() + ": unknown mesh format '" + ext +
+  throw_invalid_input(path.string() + ": unknown mesh format '" + printable_excerpt(ext) +
                       "' (use .obj, .off, .ply or .stl)");
 }
 

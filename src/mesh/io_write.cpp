@@ -279,7 +279,8 @@ MeshFormat parse_mesh_format(const std::string& name) {
   if (n == "ply") return MeshFormat::Ply;
   if (n == "stl") return MeshFormat::Stl;
   if (n == "glb" || n == "gltf") return MeshFormat::Glb;
-  throw_invalid_input("unknown mesh format '" + name + "' (use obj, off, ply, stl or glb)");
+  throw_invalid_input("unknown mesh format '" + printable_excerpt(name) +
+                      "' (use obj, off, ply, stl or glb)");
 }
 
 std::string mesh_format_extension(MeshFormat format) {
@@ -305,9 +306,16 @@ std::string mesh_format_name(MeshFormat format) {
 }
 
 MeshFormat output_mesh_format(const fs::path& path, MeshFormat requested) {
-  if (requested == MeshFormat::Auto) return format_from_extension(path);
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (requested == MeshFormat::Auto) {
+    // Not format_from_extension: its message lists what can be read, and .glb can be written.
+    for (MeshFormat f :
+         {MeshFormat::Obj, MeshFormat::Off, MeshFormat::Ply, MeshFormat::Stl, MeshFormat::Glb})
+      if (ext == mesh_format_extension(f)) return f;
+    throw_invalid_input(path.string() + ": unknown mesh format '" + printable_excerpt(ext) +
+                        "' for writing (use .obj, .off, .ply, .stl or .glb)");
+  }
   for (MeshFormat f :
        {MeshFormat::Obj, MeshFormat::Off, MeshFormat::Ply, MeshFormat::Stl, MeshFormat::Glb})
     if (f != requested && ext == mesh_format_extension(f)) {

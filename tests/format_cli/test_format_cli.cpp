@@ -161,6 +161,18 @@ TEST(FormatCli, OneLineErrorsBeforeAnyWork) {
     EXPECT_EQ(r.exit_code, 1) << cmd;
     EXPECT_EQ(r.err, unknown) << cmd;
   }
+  // An output name with no mesh extension and no --format: the message lists what can be
+  // written, .glb included (reading refuses .glb).
+  const std::string xyz = (dir / "x.xyz").string();
+  for (const std::string& cmd :
+       {"pm --expand " + none + ".pm -o " + xyz, "decompress " + none + ".gimz -o " + xyz}) {
+    const auto w = test::run_cli(cmd);
+    EXPECT_EQ(w.exit_code, 1) << cmd;
+    EXPECT_EQ(w.err, "globe: error: " + xyz +
+                         ": unknown mesh format '.xyz' for writing (use .obj, .off, .ply, .stl "
+                         "or .glb)\n")
+        << cmd;
+  }
   const auto r = test::run_cli("pm " + spot + " -o " + (dir / "s.pm").string() + " --format glb");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, "globe: error: globe pm: --format needs --expand (a .pm file has one format)\n");

@@ -55,5 +55,34 @@ TEST(ReaderMessages, ObjCornerAndPlyHeaderAreEscaped) {
             "bad:3: unknown PLY header line 'bogus\\x1b\\x9b'");
 }
 
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    (void)f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(FormatMessages, FormatNameIsEscaped) {
+  EXPECT_EQ(error_of([] { return parse_mesh_format("p\x1b[2Jly"); }),
+            "unknown mesh format 'p\\x1b[2Jly' (use obj, off, ply, stl or glb)");
+}
+
+// Reading and writing accept different extensions (.glb is written, not read), so each names
+// its own list.
+TEST(FormatMessages, ExtensionListsMatchReadingOrWriting) {
+  EXPECT_EQ(error_of([] { return format_from_extension("in.xyz"); }),
+            "in.xyz: unknown mesh format '.xyz' (use .obj, .off, .ply or .stl)");
+  EXPECT_EQ(error_of([] { return output_mesh_format("out.xyz", MeshFormat::Auto); }),
+            "out.xyz: unknown mesh format '.xyz' for writing (use .obj, .off, .ply, .stl or .glb)");
+  EXPECT_EQ(error_of([] { return output_mesh_format("out", MeshFormat::Auto); }),
+            "out: unknown mesh format '' for writing (use .obj, .off, .ply, .stl or .glb)");
+  EXPECT_EQ(output_mesh_format("a/B.GLB", MeshFormat::Auto), MeshFormat::Glb);
+  EXPECT_EQ(output_mesh_format("a/b.Off", MeshFormat::Auto), MeshFormat::Off);
+  EXPECT_EQ(output_mesh_format("a/b.xyz", MeshFormat::Stl), MeshFormat::Stl);
+}
+
 }  // namespace
 }  // namespace globe
