@@ -111,7 +111,8 @@ std::string mesh_format_name(MeshFormat format);
 /// A file name whose extension is another known mesh format is refused rather than given bytes
 /// its name contradicts: throws globe::Error(InvalidInput) "out.obj: the name ends in .obj but
 /// the format asked for is glb; name the file out.glb or ask for obj". A name without a mesh
-/// extension is written as asked.
+/// extension is written as asked. With Auto, an unknown extension throws InvalidInput listing
+/// the extensions that can be written (.obj .off .ply .stl .glb).
 MeshFormat output_mesh_format(const std::filesystem::path& path, MeshFormat requested);
 
 }  // namespace globe
