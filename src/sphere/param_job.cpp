@@ -1,5 +1,7 @@
 #include "globe/sphere/param_job.h"
 
+#include <filesystem>
+
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
 #include "globe/mesh/io.h"
@@ -90,6 +92,14 @@ ParamJobResult run(const Mesh& raw, const PreparedInput& in, std::string_view in
   out.faces = in.mesh.n_faces();
   out.holes = in.hole_report();
   out.notes = in.notes;
+  // A missing output folder is found before the parametrization, not after it (minutes on
+  // large inputs).
+  if (!options.output_prefix.empty()) {
+    const std::filesystem::path folder = std::filesystem::path(options.output_prefix).parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder))
+      throw_io_error(options.output_prefix + ": the folder " + folder.string() +
+                     " does not exist; create it or write the parametrization elsewhere");
+  }
   out.result = parametrize_sphere(in.mesh, options.param, progress);
   if (!options.pin_file.empty()) {
     out.stretch_efficiency_free = out.result.stretch_efficiency;

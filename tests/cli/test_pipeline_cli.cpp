@@ -75,6 +75,19 @@ TEST(PipelineCli, ParamIntegrationChoosesTheStretchIntegral) {
             "globe: error: globe param: --integration must be 'exact' or 'paper', not 'gauss'\n");
 }
 
+// A prefix in a folder that does not exist is refused before the parametrization runs, and
+// leaves nothing behind.
+TEST(PipelineCli, ParamIntoAMissingFolderFailsFirst) {
+  auto dir = test::temp_dir();
+  write_mesh(shapes::icosphere(3), dir / "s.obj");
+  const std::string prefix = (dir / "missing" / "p").string();
+  auto r = test::run_cli("param '" + (dir / "s.obj").string() + "' -o '" + prefix + "' --quiet");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "globe: error: " + prefix + ": the folder " + (dir / "missing").string() +
+                       " does not exist; create it or write the parametrization elsewhere\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "missing"));
+}
+
 TEST(PipelineCli, RejectsGenusOneAndSeveralComponentsWithOneLine) {
   auto dir = test::temp_dir();
   write_mesh(shapes::torus(16, 8), dir / "torus.obj");
