@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -25,120 +26,129 @@ bool blank(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); });
 }
 
-}  // namespace
-
-std::vector<FeaturePoint> read_feature_file(const std::filesystem::path& path) {
+// Calls fn(line, text, number) for every line of `path` that has content once its '#' comment
+// is cut (text: the line without it; number counts from 1). Feature and pin files share this.
+template <class Fn>
+void for_each_content_line(const std::filesystem::path& path, const std::string& kind, Fn&& fn) {
   std::ifstream in(path);
-  if (!in) throw_io_error(path.string() + ": cannot open the feature file");
-  std::vector<FeaturePoint> out;
+  if (!in) throw_io_error(path.string() + ": cannot open the " + kind + " file");
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
     const std::string text = strip_comment(line);
-    if (blank(text)) continue;
-    std::istringstream ss(text);
-    std::string head;
-    ss >> head;
-    FeaturePoint p;
-    auto bad = [&](const std::string& why) {
-      throw_io_error(path.string() + ":" + std::to_string(number) + ": " + why +
-                     " (expected \"v INDEX\", \"INDEX\" or \"f FACE b0 b1 b2\")");
-    };
-    auto parse_index = [&](const std::string& s) {
-      try {
-        size_t used = 0;
-        const long long v = std::stoll(s, &used);
-        if (used != s.size() || v < 0 || v > 2147483647) bad("bad index \"" + s + "\"");
-        return static_cast<Index>(v);
-      } catch (const std::logic_error&) {
-        bad("bad index \"" + s + "\"");
-      }
-      return Index{-1};
-    };
-    if (head == "f") {
-      std::string f;
-      if (!(ss >> f)) bad("missing face index");
-      p.face = parse_index(f);
-      for (double& b : p.bary)
-        if (!(ss >> b) || !std::isfinite(b)) bad("missing or bad barycentric coordinate");
-    } else if (head == "v") {
-      std::string v;
-      if (!(ss >> v)) bad("missing vertex index");
-      p.vertex = parse_index(v);
-    } else {
-      p.vertex = parse_index(head);
-    }
-    std::string extra;
-    if (ss >> extra) bad("unexpected \"" + extra + "\"");
-    out.push_back(p);
+    if (!blank(text)) fn(line, text, number);
   }
+}
+
+// A vertex or face index token: a whole non-negative number that fits an Index.
+std::optional<Index> parse_index(const std::string& token) {
+  std::size_t used = 0;
+  long long v = -1;
+  try {
+    v = std::stoll(token, &used);
+  } catch (const std::logic_error&) {
+    return std::nullopt;
+  }
+  if (used != token.size() || v < 0 || v > 2147483647) return std::nullopt;
+  return static_cast<Index>(v);
+}
+
+// A coordinate token: a whole finite number.
+std::optional<double> parse_number(const std::string& token) {
+  std::size_t used = 0;
+  double x = 0.0;
+  try {
+    x = std::stod(token, &used);
+  } catch (const std::logic_error&) {
+    return std::nullopt;
+  }
+  if (used != token.size() || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
+
+}  // namespace
+
+std::vector<FeaturePoint> read_feature_file(const std::filesystem::path& path) {
+  std::vector<FeaturePoint> out;
+  for_each_content_line(
+      path, "feature", [&](const std::string&, const std::string& text, int number) {
+        auto bad = [&](const std::string& why) {
+          throw_io_error(path.string() + ":" + std::to_string(number) + ": " + why +
+                         " (expected \"v INDEX\", \"INDEX\" or \"f FACE b0 b1 b2\")");
+        };
+        auto index = [&](const std::string& token) {
+          const std::optional<Index> i = parse_index(token);
+          if (!i) bad("bad index \"" + printable_excerpt(token) + "\"");
+          return *i;
+        };
+        std::istringstream ss(text);
+        std::string head;
+        ss >> head;
+        FeaturePoint p;
+        if (head == "f") {
+          std::string f;
+          if (!(ss >> f)) bad("missing face index");
+          p.face = index(f);
+          for (double& b : p.bary)
+            if (!(ss >> b) || !std::isfinite(b)) bad("missing or bad barycentric coordinate");
+        } else if (head == "v") {
+          std::string v;
+          if (!(ss >> v)) bad("missing vertex index");
+          p.vertex = index(v);
+        } else {
+          p.vertex = index(head);
+        }
+        std::string extra;
+        if (ss >> extra) bad("unexpected \"" + printable_excerpt(extra) + "\"");
+        out.push_back(p);
+      });
   if (out.empty()) throw_io_error(path.string() + ": no feature points in the file");
   return out;
 }
 
 std::vector<PinPoint> read_pin_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw_io_error(path.string() + ": cannot open the pin file");
   std::vector<PinPoint> out;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const std::string text = strip_comment(line);
-    if (blank(text)) continue;
-    auto bad = [&](const std::string& why) {
-      throw_io_error(
-          path.string() + ":" + std::to_string(number) + ": " + why + " in '" +
-          printable_excerpt(line) +
-          "' (expected \"v INDEX x y z\", \"INDEX x y z\" or \"f FACE b0 b1 b2 x y z\")");
-    };
-    std::istringstream ss(text);
-    std::vector<std::string> tokens;
-    for (std::string t; ss >> t;) tokens.push_back(t);
-    auto index = [&](const std::string& t) {
-      std::size_t used = 0;
-      long long v = -1;
-      try {
-        v = std::stoll(t, &used);
-      } catch (const std::logic_error&) {
-        used = 0;
-      }
-      if (used != t.size() || v < 0 || v > 2147483647)
-        bad("bad index '" + printable_excerpt(t) + "'");
-      return static_cast<Index>(v);
-    };
-    auto number_at = [&](std::size_t i) {
-      std::size_t used = 0;
-      double x = 0.0;
-      try {
-        x = std::stod(tokens[i], &used);
-      } catch (const std::logic_error&) {
-        used = 0;
-      }
-      if (used != tokens[i].size() || !std::isfinite(x))
-        bad("bad number '" + printable_excerpt(tokens[i]) + "'");
-      return x;
-    };
-    PinPoint p;
-    p.line = number;
-    std::size_t at = 0;
-    if (tokens[0] == "f") {
-      if (tokens.size() != 8) bad(std::to_string(tokens.size()) + " fields");
-      p.point.face = index(tokens[1]);
-      for (int c = 0; c < 3; ++c) p.point.bary[c] = number_at(2 + c);
-      at = 5;
-    } else {
-      at = tokens[0] == "v" ? 1 : 0;
-      if (tokens.size() != at + 4) bad(std::to_string(tokens.size()) + " fields");
-      p.point.vertex = index(tokens[at]);
-      ++at;
-    }
-    const Vec3 t(number_at(at), number_at(at + 1), number_at(at + 2));
-    if (t.norm() < 1e-12) bad("the target point is zero");
-    p.target = t.normalized();
-    out.push_back(p);
-  }
+  for_each_content_line(
+      path, "pin", [&](const std::string& line, const std::string& text, int number) {
+        auto bad = [&](const std::string& why) {
+          throw_io_error(
+              path.string() + ":" + std::to_string(number) + ": " + why + " in '" +
+              printable_excerpt(line) +
+              "' (expected \"v INDEX x y z\", \"INDEX x y z\" or \"f FACE b0 b1 b2 x y z\")");
+        };
+        std::istringstream ss(text);
+        std::vector<std::string> tokens;
+        for (std::string t; ss >> t;) tokens.push_back(t);
+        auto index = [&](const std::string& token) {
+          const std::optional<Index> i = parse_index(token);
+          if (!i) bad("bad index '" + printable_excerpt(token) + "'");
+          return *i;
+        };
+        auto number_at = [&](std::size_t i) {
+          const std::optional<double> x = parse_number(tokens[i]);
+          if (!x) bad("bad number '" + printable_excerpt(tokens[i]) + "'");
+          return *x;
+        };
+        PinPoint p;
+        p.line = number;
+        std::size_t at = 0;
+        if (tokens[0] == "f") {
+          if (tokens.size() != 8) bad(std::to_string(tokens.size()) + " fields");
+          p.point.face = index(tokens[1]);
+          for (int c = 0; c < 3; ++c) p.point.bary[c] = number_at(2 + c);
+          at = 5;
+        } else {
+          at = tokens[0] == "v" ? 1 : 0;
+          if (tokens.size() != at + 4) bad(std::to_string(tokens.size()) + " fields");
+          p.point.vertex = index(tokens[at]);
+          ++at;
+        }
+        const Vec3 t(number_at(at), number_at(at + 1), number_at(at + 2));
+        if (t.norm() < 1e-12) bad("the target point is zero");
+        p.target = t.normalized();
+        out.push_back(p);
+      });
   if (out.empty()) throw_io_error(path.string() + ": no pins in the file");
   return out;
 }
