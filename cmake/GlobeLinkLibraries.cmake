@@ -24,46 +24,29 @@ else()
   list(APPEND GLOBE_MISSING_LINK_PACKAGES libsuitesparse-dev)
 endif()
 
-find_path(GLOBE_TINYEXR_INCLUDE_DIR tinyexr.h)
-find_library(GLOBE_TINYEXR_LIBRARY NAMES tinyexr)
-if(GLOBE_TINYEXR_INCLUDE_DIR AND GLOBE_TINYEXR_LIBRARY)
-  if(NOT TARGET globe::tinyexr)
-    add_library(globe::tinyexr UNKNOWN IMPORTED)
-    set_target_properties(globe::tinyexr PROPERTIES
-      IMPORTED_LOCATION "${GLOBE_TINYEXR_LIBRARY}"
-      INTERFACE_INCLUDE_DIRECTORIES "${GLOBE_TINYEXR_INCLUDE_DIR}")
+# One header-plus-library dependency as the imported target globe::<name>:
+#   globe_import_library(<name> <VAR> <header> <library> <debian-package> [<path-suffix>])
+# finds <header> (below <path-suffix> too) into GLOBE_<VAR>_INCLUDE_DIR and <library> into
+# GLOBE_<VAR>_LIBRARY, or records both as missing. A macro, so that the missing lists grow in the
+# including scope.
+macro(globe_import_library name var header library package)
+  find_path(GLOBE_${var}_INCLUDE_DIR ${header} PATH_SUFFIXES ${ARGN})
+  find_library(GLOBE_${var}_LIBRARY NAMES ${library})
+  if(GLOBE_${var}_INCLUDE_DIR AND GLOBE_${var}_LIBRARY)
+    if(NOT TARGET globe::${name})
+      add_library(globe::${name} UNKNOWN IMPORTED)
+      set_target_properties(globe::${name} PROPERTIES
+        IMPORTED_LOCATION "${GLOBE_${var}_LIBRARY}"
+        INTERFACE_INCLUDE_DIRECTORIES "${GLOBE_${var}_INCLUDE_DIR}")
+    endif()
+  else()
+    list(APPEND GLOBE_MISSING_LINK_LIBRARIES ${name})
+    list(APPEND GLOBE_MISSING_LINK_PACKAGES ${package})
   endif()
-else()
-  list(APPEND GLOBE_MISSING_LINK_LIBRARIES tinyexr)
-  list(APPEND GLOBE_MISSING_LINK_PACKAGES libtinyexr-dev)
-endif()
+endmacro()
 
+globe_import_library(tinyexr TINYEXR tinyexr.h tinyexr libtinyexr-dev)
 # stb_image_write's implementation (the PNG writer of the remesh stage) is in Debian's libstb.
-find_path(GLOBE_STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb)
-find_library(GLOBE_STB_LIBRARY NAMES stb)
-if(GLOBE_STB_INCLUDE_DIR AND GLOBE_STB_LIBRARY)
-  if(NOT TARGET globe::stb)
-    add_library(globe::stb UNKNOWN IMPORTED)
-    set_target_properties(globe::stb PROPERTIES
-      IMPORTED_LOCATION "${GLOBE_STB_LIBRARY}"
-      INTERFACE_INCLUDE_DIRECTORIES "${GLOBE_STB_INCLUDE_DIR}")
-  endif()
-else()
-  list(APPEND GLOBE_MISSING_LINK_LIBRARIES stb)
-  list(APPEND GLOBE_MISSING_LINK_PACKAGES libstb-dev)
-endif()
-
+globe_import_library(stb STB stb_image_write.h stb libstb-dev stb)
 # tinygltf (the mesh stage's .glb writer): Debian ships it as a shared library (libtinygltf-dev).
-find_path(GLOBE_TINYGLTF_INCLUDE_DIR tiny_gltf.h)
-find_library(GLOBE_TINYGLTF_LIBRARY NAMES tinygltf)
-if(GLOBE_TINYGLTF_INCLUDE_DIR AND GLOBE_TINYGLTF_LIBRARY)
-  if(NOT TARGET globe::tinygltf)
-    add_library(globe::tinygltf UNKNOWN IMPORTED)
-    set_target_properties(globe::tinygltf PROPERTIES
-      IMPORTED_LOCATION "${GLOBE_TINYGLTF_LIBRARY}"
-      INTERFACE_INCLUDE_DIRECTORIES "${GLOBE_TINYGLTF_INCLUDE_DIR}")
-  endif()
-else()
-  list(APPEND GLOBE_MISSING_LINK_LIBRARIES tinygltf)
-  list(APPEND GLOBE_MISSING_LINK_PACKAGES libtinygltf-dev)
-endif()
+globe_import_library(tinygltf TINYGLTF tiny_gltf.h tinygltf libtinygltf-dev)
