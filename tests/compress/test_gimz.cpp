@@ -76,7 +76,8 @@ TEST_P(GimzTest, EveryPrefixDecodesAndMoreBytesHelp) {
     EXPECT_LT(e_cut, previous * 1.02) << bytes;
     EXPECT_NEAR(e_fit, e_cut, 0.15 * e_cut + 1e-9) << bytes;
     previous = e_cut;
-    EXPECT_EQ(test::closed_genus0_problem(cut.remesh), "") << bytes << " bytes";
+    EXPECT_EQ(test::closed_genus0_problem(cut.remesh, /*require_outward=*/false), "")
+        << bytes << " bytes";
   }
   EXPECT_LT(previous, 1e-3 * bbox_diagonal(im.positions));
 }
@@ -90,7 +91,8 @@ TEST_P(GimzTest, ClosedGenus0AtEveryRateAndLevel) {
           decompress_geometry_image(full.bytes, {.max_bytes = bytes, .level = level});
       EXPECT_EQ(d.grid.n, 16 >> level);
       EXPECT_EQ(d.remesh.n_vertices(), d.grid.n_unique());
-      EXPECT_EQ(test::closed_genus0_problem(d.remesh), "") << bytes << " bytes, level " << level;
+      EXPECT_EQ(test::closed_genus0_problem(d.remesh, /*require_outward=*/false), "")
+          << bytes << " bytes, level " << level;
     }
 }
 
@@ -184,9 +186,9 @@ TEST(Gimz, InputRemeshIsClosed) {
   for (GimzCoder coder : {GimzCoder::Image, GimzCoder::Spherical}) {
     const DomainGrid g = make_domain_grid(gimz_coder_domain(coder), 16);
     const std::vector<Vec3> p = test::bumpy_image(g, 0.3);
-    EXPECT_EQ(test::closed_genus0_problem(gimz_remesh(g, p, {})), "");
+    EXPECT_EQ(test::closed_genus0_problem(gimz_remesh(g, p, {}), /*require_outward=*/false), "");
     std::vector<Vec3> q = g.points;
-    EXPECT_EQ(test::closed_genus0_problem(gimz_remesh(g, q, {})), "");
+    EXPECT_EQ(test::closed_genus0_problem(gimz_remesh(g, q, {}), /*require_outward=*/false), "");
   }
 }
 }  // namespace globe

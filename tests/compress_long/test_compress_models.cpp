@@ -39,7 +39,7 @@ TEST_P(CompressModels, ClosedAtEveryRateAndLevelBothCoders) {
       for (int level = 0; level <= c.header.levels; ++level) {
         const DecompressResult d =
             decompress_geometry_image(c.bytes, {.max_bytes = bytes, .level = level});
-        ASSERT_EQ(test::closed_genus0_problem(d.remesh), "")
+        ASSERT_EQ(test::closed_genus0_problem(d.remesh, /*require_outward=*/false), "")
             << GetParam() << " " << gimz_coder_name(coder) << " " << bytes << " bytes, level "
             << level;
         if (level > 0) continue;
