@@ -8,20 +8,10 @@
 #include "globe/gim/domain_grid.h"
 #include "globe/smooth/glsl.h"
 #include "globe/smooth/smooth_surface.h"
+#include "smooth_test_util.h"
 
 namespace globe {
 namespace {
-
-std::vector<Vec3> bumpy(int n) {
-  const DomainGrid g = make_domain_grid(DomainType::FlatOctahedron, n);
-  std::vector<Vec3> s;
-  for (const Vec3& d : g.points) {
-    const Vec3 p = d.normalized();
-    const double r = 1.0 + 0.2 * std::sin(3 * p.x()) * std::cos(2 * p.y()) + 0.1 * p.z();
-    s.push_back(Vec3(1.5 * p.x(), p.y(), 0.8 * p.z()) * r + Vec3(3, -2, 1));
-  }
-  return s;
-}
 
 TEST(Glsl, SourcesAreTheShippedFiles) {
   EXPECT_NE(smooth_glsl_library().find("globe_control_point"), std::string_view::npos);
@@ -32,7 +22,8 @@ TEST(Glsl, SourcesAreTheShippedFiles) {
 
 TEST(Glsl, ShaderMatchesCpuEvaluatorUnderMesa) {
   const int n = 32, R = 129;
-  const SmoothSurface cpu = smooth_surface_as_float(fit_smooth_surface(n, bumpy(n)).surface);
+  const SmoothSurface cpu = smooth_surface_as_float(
+      fit_smooth_surface(n, test::bumpy_flat_octa_image(n, Vec3(3, -2, 1))).surface);
   const GlEvaluation gpu = evaluate_smooth_surface_gl(cpu, R);
   if (!gpu.available) GTEST_SKIP() << "no OpenGL stack: " << gpu.unavailable_reason;
   std::printf("renderer: %s, OpenGL %s\n", gpu.renderer.c_str(), gpu.version.c_str());

@@ -13,22 +13,10 @@
 #include "globe/mesh/analysis.h"
 #include "globe/smooth/smooth_surface.h"
 #include "globe/smooth/tessellate.h"
+#include "smooth_test_util.h"
 
 namespace globe {
 namespace {
-
-// A smooth closed star-shaped surface sampled over the flat octahedron: every grid duplicate is
-// the same domain point, so the image obeys the extension rules exactly.
-std::vector<Vec3> bumpy_image(int n) {
-  const DomainGrid g = make_domain_grid(DomainType::FlatOctahedron, n);
-  std::vector<Vec3> s;
-  for (const Vec3& d : g.points) {
-    const Vec3 p = d.normalized();
-    const double r = 1.0 + 0.2 * std::sin(3 * p.x()) * std::cos(2 * p.y()) + 0.1 * p.z();
-    s.push_back(Vec3(1.5 * p.x(), p.y(), 0.8 * p.z()) * r);
-  }
-  return s;
-}
 
 // The centred cubic B-spline.
 double bspline(double t) {
@@ -59,7 +47,7 @@ class SmoothSurfaceTest : public ::testing::Test {
  protected:
   static constexpr int kN = 16;
   void SetUp() override {
-    image = bumpy_image(kN);
+    image = test::bumpy_flat_octa_image(kN);
     fit = fit_smooth_surface(kN, image);
   }
   std::vector<Vec3> image;
@@ -253,7 +241,7 @@ TEST_F(SmoothSurfaceTest, TessellationsAreClosedGenus0WithOutwardAnalyticNormals
 }
 
 TEST(SmoothSurfaceErrors, OneLineMessages) {
-  const std::vector<Vec3> image = bumpy_image(4);
+  const std::vector<Vec3> image = test::bumpy_flat_octa_image(4);
   auto message = [](auto&& f) {
     try {
       f();
@@ -268,7 +256,7 @@ TEST(SmoothSurfaceErrors, OneLineMessages) {
   torn[0] += Vec3(0.1, 0, 0);  // a corner: one point with three others
   EXPECT_NE(message([&] { fit_smooth_surface(4, torn); }).find("not a flat-octa geometry image"),
             std::string::npos);
-  const std::vector<Vec3> odd = bumpy_image(3);
+  const std::vector<Vec3> odd = test::bumpy_flat_octa_image(3);
   EXPECT_NE(message([&] {
               fit_smooth_surface(3, odd, {.fit = SmoothFit::LeastSquares});
             }).find("must be even"),
