@@ -7,6 +7,7 @@
 
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
+#include "sphere/detail/exact_stretch_derivatives.h"
 #include "sphere/detail/stretch_plan.h"
 
 namespace globe {
@@ -188,30 +189,36 @@ FaceStretch exact_face_stretch(const MeshTriangle& m, const Vec3& a, const Vec3&
   const Vec3 normal = e01.cross(e02);
   const double four_as2 = normal.squaredNorm();
   const double as = 0.5 * std::sqrt(four_as2);
-  const double d = std::abs(a.dot(normal)) / (2.0 * as);  // |det[a, b, c]| / |normal|
+  const double det = a.dot(normal);  // det[a, b, c] = d · |normal|
   r.sphere_area = as;
-  if (!(as > 0.0) || !(m.area > 0.0) || !(d > 0.0)) {
+  if (!(as > 0.0) || !(m.area > 0.0) || !(det * det > 0.0)) {
     r.energy = r.energy_plain = r.linf = kInf;
     return r;
   }
-  // ‖A‖² by the cotangent formula, det A = A_M / A_P.
-  const double a2 = (e01.dot(e02) * m.l12 - e12.dot(e01) * m.l20 + e02.dot(e12) * m.l01) / four_as2;
-  const double det_a = m.area / as;
-  // The foot's barycentric coordinates: f = d·n lies in the plane, and the sub-triangle areas
-  // (b − f) × (c − f) · n reduce to (b × c) · n because f ∥ n.
-  const Vec3 foot(b.cross(c).dot(normal) / four_as2, c.cross(a).dot(normal) / four_as2,
-                  a.cross(b).dot(normal) / four_as2);
-  const double inv_d2 = 1.0 / (d * d);
+  // One division for the face; everything below multiplies by these.
+  const double inv_s = 1.0 / four_as2;
+  const double inv_det2 = 1.0 / (det * det);
+  const double dot0 = e01.dot(e02), dot1 = -e12.dot(e01), dot2 = e02.dot(e12);
+  const double c01 = e01.squaredNorm(), c12 = e12.squaredNorm(), c20 = e02.squaredNorm();
+  // ‖A‖² by the cotangent formula; det A = A_M / A_P.
+  const double a2 = (dot0 * m.l12 + dot1 * m.l20 + dot2 * m.l01) * inv_s;
+  // The foot f = d·n is the planar triangle's circumcentre (a, b, c are unit vectors), with
+  // barycentric coordinates C_opp · dot_i / (2 · four_as2).
+  const double foot0 = b.cross(c).dot(normal) * inv_s, foot1 = c.cross(a).dot(normal) * inv_s;
+  const double foot2 = a.cross(b).dot(normal) * inv_s;
+  const double inv_d2 = four_as2 * inv_det2;
+  // (σ1 σ2)² = det A² |p|⁶ / d² = 4 A_M² |p|⁶ / det[a, b, c]².
+  const double k_det2 = 4.0 * m.area * m.area * inv_det2;
   const double half_p = 0.5 * o.regularizer_power;
   double plain = 0.0, reg = 0.0, smax2 = 0.0;
   for (const auto& k : kRule) {
-    const Vec3 p = k[0] * a + k[1] * b + k[2] * c;
-    const double p2 = p.squaredNorm();
-    const Vec3 dq(k[0] - foot[0], k[1] - foot[1], k[2] - foot[2]);
-    const double aq2 = squared_length(dq, m);
+    // |p|² = 1 − Σ k_i k_j C_ij for unit corners.
+    const double p2 = 1.0 - (k[0] * k[1] * c01 + k[1] * k[2] * c12 + k[2] * k[0] * c20);
+    const double q0 = k[0] - foot0, q1 = k[1] - foot1, q2 = k[2] - foot2;
+    const double aq2 = -(q0 * q1 * m.l01 + q1 * q2 * m.l12 + q2 * q0 * m.l20);
     const double t = p2 * (a2 + aq2 * inv_d2);  // σ1² + σ2²
     plain += k[3] * t;
-    const double det2 = det_a * det_a * p2 * p2 * p2 * inv_d2;  // (σ1 σ2)²
+    const double det2 = k_det2 * p2 * p2 * p2;  // (σ1 σ2)²
     const double disc = std::sqrt(std::max(t * t - 4.0 * det2, 0.0));
     smax2 = std::max(smax2, 0.5 * (t + disc));
     if (o.regularizer_epsilon > 0.0) {
@@ -227,7 +234,237 @@ FaceStretch exact_face_stretch(const MeshTriangle& m, const Vec3& a, const Vec3&
   return r;
 }
 
+// A value with its gradient and Hessian in three variables (second-order forward mode): h holds
+// the Hessian's entries (0,0), (1,1), (2,2), (0,1), (1,2), (2,0).
+struct Jet {
+  double v = 0.0;
+  double g[3] = {0.0, 0.0, 0.0};
+  double h[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+};
+// Where (σ1² − σ2²)² < kKinkBand · (σ1² + σ2²)², the regularizer's √ is treated as flat: its
+// jet's two large terms cancel to ~1e-16 / kKinkBand relative error, and the kink has no
+// derivative (a quadrature point that is conformal to 1e-4 is rare).
+constexpr double kKinkBand = 1e-8;
+constexpr int kPairI[6] = {0, 1, 2, 0, 1, 2};
+constexpr int kPairJ[6] = {0, 1, 2, 1, 2, 0};
+
+inline Jet variable(double v, int i) {
+  Jet r;
+  r.v = v;
+  r.g[i] = 1.0;
+  return r;
+}
+inline Jet operator+(const Jet& a, const Jet& b) {
+  Jet r;
+  r.v = a.v + b.v;
+  for (int i = 0; i < 3; ++i) r.g[i] = a.g[i] + b.g[i];
+  for (int i = 0; i < 6; ++i) r.h[i] = a.h[i] + b.h[i];
+  return r;
+}
+// x·a + y·b
+inline Jet combine(double x, const Jet& a, double y, const Jet& b) {
+  Jet r;
+  r.v = x * a.v + y * b.v;
+  for (int i = 0; i < 3; ++i) r.g[i] = x * a.g[i] + y * b.g[i];
+  for (int i = 0; i < 6; ++i) r.h[i] = x * a.h[i] + y * b.h[i];
+  return r;
+}
+inline Jet scaled(double x, const Jet& a) {
+  Jet r;
+  r.v = x * a.v;
+  for (int i = 0; i < 3; ++i) r.g[i] = x * a.g[i];
+  for (int i = 0; i < 6; ++i) r.h[i] = x * a.h[i];
+  return r;
+}
+inline Jet operator*(const Jet& a, const Jet& b) {
+  Jet r;
+  r.v = a.v * b.v;
+  for (int i = 0; i < 3; ++i) r.g[i] = a.v * b.g[i] + b.v * a.g[i];
+  for (int i = 0; i < 6; ++i)
+    r.h[i] = a.v * b.h[i] + b.v * a.h[i] + a.g[kPairI[i]] * b.g[kPairJ[i]] +
+             a.g[kPairJ[i]] * b.g[kPairI[i]];
+  return r;
+}
+// f(a) from f, f′ and f″ at a.v.
+inline Jet chain(const Jet& a, double f, double f1, double f2) {
+  Jet r;
+  r.v = f;
+  for (int i = 0; i < 3; ++i) r.g[i] = f1 * a.g[i];
+  for (int i = 0; i < 6; ++i) r.h[i] = f1 * a.h[i] + f2 * a.g[kPairI[i]] * a.g[kPairJ[i]];
+  return r;
+}
+inline Jet reciprocal(const Jet& a) {
+  const double f = 1.0 / a.v;
+  return chain(a, f, -f * f, 2.0 * f * f * f);
+}
+// φ = (1/σ2²)^q and its first and second partial derivatives in t = σ1² + σ2² and
+// δ = (σ1σ2)²: 1/σ2² = m(t, δ) = (t + r)/(2δ) with r = √(t² − 4δ), differentiated by hand.
+struct Partials {
+  double f, ft, fd, ftt, ftd, fdd;
+};
+
+Partials inverse_smallest_power(double t, double d, double q) {
+  const double r2 = t * t - 4.0 * d;
+  double m, mt, md, mtt, mtd, mdd;
+  if (r2 > kKinkBand * t * t) {
+    const double r = std::sqrt(r2);
+    m = (t + r) / (2.0 * d);
+    mt = m / r;
+    md = -(1.0 + m * r) / (d * r);
+    mtt = m * (r - t) / (r2 * r);
+    mtd = md / r + 2.0 * m / (r2 * r);
+    const double n = 1.0 + m * r, nd = md * r - 2.0 * m / r;
+    const double den = d * r, dend = r - 2.0 * d / r;
+    mdd = -(nd * den - n * dend) / (den * den);
+  } else {  // the kink σ1 = σ2: r held at its value (the mean of the one-sided derivatives)
+    const double r = std::sqrt(std::max(r2, 0.0));
+    m = (t + r) / (2.0 * d);
+    mt = 0.5 / d;
+    md = -m / d;
+    mtt = 0.0;
+    mtd = -0.5 / (d * d);
+    mdd = 2.0 * m / (d * d);
+  }
+  const double f = q == 3.0 ? m * m * m : std::pow(m, q);
+  const double f1 = q * f / m, f2 = q * (q - 1.0) * f / (m * m);
+  return {f,
+          f1 * mt,
+          f1 * md,
+          f1 * mtt + f2 * mt * mt,
+          f1 * mtd + f2 * mt * md,
+          f1 * mdd + f2 * md * md};
+}
+
+// h += c (x yᵀ + y xᵀ) and h += c x xᵀ on the Jet's packed symmetric Hessian.
+inline void add_symmetric(double* h, double c, const double* x, const double* y) {
+  for (int i = 0; i < 6; ++i)
+    h[i] += c * (x[kPairI[i]] * y[kPairJ[i]] + x[kPairJ[i]] * y[kPairI[i]]);
+}
+inline void add_square(double* h, double c, const double* x) {
+  for (int i = 0; i < 6; ++i) h[i] += c * x[kPairI[i]] * x[kPairJ[i]];
+}
+
 }  // namespace
+
+namespace detail {
+
+// exact_face_stretch's energy as a function of the squared chords C01, C12, C20 (Jet variables
+// 0, 1, 2). In chords: twice the planar angles' dot products are sums of chords, the squared
+// planar area S = |e01 × e02|² = C01·C20 − dot0², det[a, b, c]² = S − C01·C12·C20/4 (d² = 1 − R²,
+// R the circumradius), the foot f is the planar triangle's circumcentre with barycentric
+// coordinates C_opp·dot_i / (2S), and |p|² = 1 − Σ k_i k_j C_ij. Values come from the vectors (as
+// face_stretch computes them), the derivatives from these polynomials.
+bool exact_chord_derivatives(const MeshTriangleData& m, const Vec3& a, const Vec3& b, const Vec3& c,
+                             const StretchOptions& o, ChordEnergyDerivatives& out) {
+  const Vec3 e01 = b - a, e02 = c - a, e12 = c - b;
+  const Vec3 normal = e01.cross(e02);
+  const double four_as2 = normal.squaredNorm();
+  const double det = a.dot(normal);
+  if (!(four_as2 > 0.0) || !(m.area > 0.0) || !(det * det > 0.0)) return false;
+  const Jet c01 = variable(e01.squaredNorm(), 0);
+  const Jet c12 = variable(e12.squaredNorm(), 1);
+  const Jet c20 = variable(e02.squaredNorm(), 2);
+  // dot_i at corner i, as linear jets with the vectors' values.
+  Jet dot[3];
+  const double half = 0.5;
+  for (int i = 0; i < 3; ++i) {
+    // dot0 = (C01 + C20 − C12)/2, dot1 = (C01 + C12 − C20)/2, dot2 = (C12 + C20 − C01)/2
+    const int opposite = (i + 1) % 3;  // chord index opposite corner i
+    for (int k = 0; k < 3; ++k) dot[i].g[k] = k == opposite ? -half : half;
+  }
+  dot[0].v = e01.dot(e02);
+  dot[1].v = -e12.dot(e01);
+  dot[2].v = e02.dot(e12);
+  Jet S = c01 * c20 + chain(dot[0], -dot[0].v * dot[0].v, -2.0 * dot[0].v, -2.0);
+  S.v = four_as2;
+  Jet D = combine(1.0, S, -0.25, c01 * c12 * c20);
+  D.v = det * det;
+  Jet L = combine(m.l12, dot[0], m.l20, dot[1]);
+  L = combine(1.0, L, m.l01, dot[2]);
+  const Jet inv_s = reciprocal(S);
+  const Jet inv_d = reciprocal(D);
+  const Jet inv_sd = inv_s * inv_d;
+  // Twice the foot's numerators: F_i = 2S · foot_i = C_opp · dot_i, valued from the vectors.
+  Jet F[3] = {c12 * dot[0], c20 * dot[1], c01 * dot[2]};
+  F[0].v = 2.0 * b.cross(c).dot(normal);
+  F[1].v = 2.0 * c.cross(a).dot(normal);
+  F[2].v = 2.0 * a.cross(b).dot(normal);
+  // σ1² + σ2² = |p|² (‖A‖² + |Aq|²/d²) with |Aq|²/d² = −Σ l_ij (k_i S − F_i/2)(k_j S − F_j/2)/(SD)
+  // expanded in the point's k: Z = Z0 − α(k)·S/D + Σ_i β_i(k)·F_i/(2D), so that a point costs
+  // four scaled additions of these face jets instead of four products.
+  const Jet s_over_d = S * inv_d;
+  Jet f_over_d[3];
+  for (int i = 0; i < 3; ++i) f_over_d[i] = scaled(0.5, F[i] * inv_d);
+  Jet ff = combine(m.l01, F[0] * F[1], m.l12, F[1] * F[2]);
+  ff = combine(1.0, ff, m.l20, F[2] * F[0]);
+  const Jet z0 = combine(1.0, L * inv_s, -0.25, ff * inv_sd);
+  const Jet K = scaled(4.0 * m.area * m.area, inv_d);  // (σ1 σ2)² = K |p|⁶
+  const double q = 0.5 * o.regularizer_power;
+  const bool regularize = o.regularizer_epsilon > 0.0;
+  // Per point only values and gradients; the face jets' own Hessians enter through scalar
+  // coefficients summed over the points (t's Hessian holds z's, δ's holds K's), added once.
+  Jet e;
+  double cz0 = 0.0, csd = 0.0, cfd[3] = {0.0, 0.0, 0.0}, cK = 0.0;
+  for (const auto& k : kRule) {
+    const double pi[3] = {-k[0] * k[1], -k[1] * k[2], -k[2] * k[0]};  // ∇|p|², constant
+    const double p = (k[0] * a + k[1] * b + k[2] * c).squaredNorm();
+    const double alpha = m.l01 * k[0] * k[1] + m.l12 * k[1] * k[2] + m.l20 * k[2] * k[0];
+    const double beta[3] = {m.l01 * k[1] + m.l20 * k[2], m.l01 * k[0] + m.l12 * k[2],
+                            m.l12 * k[1] + m.l20 * k[0]};
+    double zv = z0.v - alpha * s_over_d.v, zg[3];
+    for (int i = 0; i < 3; ++i) zv += beta[i] * f_over_d[i].v;
+    for (int j = 0; j < 3; ++j) {
+      zg[j] = z0.g[j] - alpha * s_over_d.g[j];
+      for (int i = 0; i < 3; ++i) zg[j] += beta[i] * f_over_d[i].g[j];
+    }
+    // t = |p|² z = σ1² + σ2²
+    const double tv = p * zv;
+    double tg[3];
+    for (int j = 0; j < 3; ++j) tg[j] = p * zg[j] + zv * pi[j];
+    const double cp = 0.5 * m.area * k[3];
+    e.v += cp * tv;
+    for (int j = 0; j < 3; ++j) e.g[j] += cp * tg[j];
+    double c_zh = cp * p;  // coefficient of z's Hessian
+    double c_tz = cp;      // coefficient of π zgᵀ + zg πᵀ (t's Hessian besides p·zh)
+    if (regularize) {
+      // δ = K |p|⁶ = (σ1σ2)²
+      const double uv = p * p * p, u1 = 3.0 * p * p;
+      const double dv = K.v * uv;
+      double dg[3];
+      for (int j = 0; j < 3; ++j) dg[j] = K.v * u1 * pi[j] + uv * K.g[j];
+      const Partials f = inverse_smallest_power(tv, dv, q);
+      const double cr = 0.5 * o.regularizer_epsilon * m.area * k[3];
+      e.v += cr * f.f;
+      for (int j = 0; j < 3; ++j) e.g[j] += cr * (f.ft * tg[j] + f.fd * dg[j]);
+      c_zh += cr * f.ft * p;
+      c_tz += cr * f.ft;
+      // δ's Hessian: K·6|p|² ππᵀ + |p|⁶ K.h + 3|p|⁴ (K.g πᵀ + π K.gᵀ)
+      add_square(e.h, cr * f.fd * K.v * 6.0 * p, pi);
+      cK += cr * f.fd * uv;
+      add_symmetric(e.h, cr * f.fd * u1, K.g, pi);
+      add_square(e.h, cr * f.ftt, tg);
+      add_symmetric(e.h, cr * f.ftd, tg, dg);
+      add_square(e.h, cr * f.fdd, dg);
+    }
+    add_symmetric(e.h, c_tz, pi, zg);
+    cz0 += c_zh;
+    csd -= c_zh * alpha;
+    for (int i = 0; i < 3; ++i) cfd[i] += c_zh * beta[i];
+  }
+  for (int i = 0; i < 6; ++i) {
+    double h = cz0 * z0.h[i] + csd * s_over_d.h[i] + cK * K.h[i];
+    for (int j = 0; j < 3; ++j) h += cfd[j] * f_over_d[j].h[i];
+    e.h[i] += h;
+  }
+  if (!std::isfinite(e.v)) return false;
+  out.energy = e.v;
+  for (int i = 0; i < 3; ++i) out.gradient[i] = e.g[i];
+  for (int i = 0; i < 6; ++i)
+    out.hessian(kPairI[i], kPairJ[i]) = out.hessian(kPairJ[i], kPairI[i]) = e.h[i];
+  return out.gradient.allFinite() && out.hessian.allFinite();
+}
+
+}  // namespace detail
 
 namespace {
 

@@ -205,9 +205,12 @@ TEST(GlobalNewton, ShapeDirectionHessianMatchesTheSixCoordinateOne) {
     for (int i = 0; i < 3; ++i) detail::tangent_basis(s[i], u[i], w[i]);
     detail::Vec6 g_shape, g_full;
     detail::Mat6 h_shape, h_full;
-    ASSERT_TRUE(
-        detail::face_derivatives(p, s, u, w, 1.0, stretch, nullptr, true, g_shape, h_shape));
-    ASSERT_TRUE(detail::face_derivatives(p, s, u, w, 1.0, stretch, nullptr, false, g_full, h_full));
+    ASSERT_TRUE(detail::face_derivatives(p, s, u, w, 1.0, stretch, nullptr,
+                                         detail::FaceDerivativeMethod::ShapeDirections, g_shape,
+                                         h_shape));
+    ASSERT_TRUE(detail::face_derivatives(p, s, u, w, 1.0, stretch, nullptr,
+                                         detail::FaceDerivativeMethod::SixCoordinates, g_full,
+                                         h_full));
     EXPECT_LT((g_shape - g_full).norm(), 1e-6 * g_full.norm());
     EXPECT_LT((h_shape - h_full).norm(), 2e-3 * h_full.norm());
   }

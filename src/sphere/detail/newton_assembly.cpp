@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sphere/detail/exact_stretch_derivatives.h"
 #include "sphere/detail/parallel.h"
 #include "sphere/detail/stretch_plan.h"
 
@@ -254,6 +255,35 @@ bool face_derivatives_shape(const FaceEnergy& e, const ChordDerivatives& cd, dou
   return project_chord_space(J, M, H);
 }
 
+// The exact integral's energy is a closed form in the three chords: its chord gradient ge and
+// Hessian He in closed form (exact_stretch_derivatives.h), chained to tangent coordinates,
+// H = Jᵀ He J + Σ ge_m ∇²c_m. One evaluation instead of 10 (28 for caps), and no step error.
+bool face_derivatives_closed_form(const MeshTriangleData& mt, const Vec3 s[3],
+                                  const ChordDerivatives& cd, double weight,
+                                  const StretchOptions& stretch, Vec6& g, Mat6& H) {
+  ChordEnergyDerivatives d;
+  if (!exact_chord_derivatives(mt, s[0], s[1], s[2], stretch, d)) return false;
+  const Eigen::Vector3d ge = weight * d.gradient;
+  g = cd.J.transpose() * ge;
+  H = cd.chain(weight * d.hessian, ge);
+  return g.allFinite() && H.allFinite();
+}
+
+bool has_closed_form(const StretchOptions& st, const FaceMetric* metric) {
+  return !metric && st.integration == StretchIntegration::Exact &&
+         st.direction == StretchDirection::SphereToSurface;
+}
+
+// The chord-space projection of a closed-form H (false where J Jᵀ is singular).
+bool project_closed_form(const ChordDerivatives& cd, Mat6& H) {
+  Eigen::Matrix3d M;
+  bool invertible = false;
+  double det = 0.0;
+  (cd.J * cd.J.transpose()).eval().computeInverseAndDetWithCheck(M, det, invertible);
+  if (!invertible || !(det > 0.0)) return false;
+  return project_chord_space(cd.J, M, H);
+}
+
 // A cap: the planar triangle through the three points has an angle above 120°. Two of its
 // chords then change almost together, the shape directions get long against the chord changes
 // they make, and the fourth-order terms of the differences dominate (Hessian error 2.5e-3 at
@@ -368,10 +398,15 @@ void assign_face_slots(Pattern& p, const std::vector<Face>& faces, Index nf,
 
 bool face_derivatives(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
                       double weight, const StretchOptions& stretch, const FaceMetric* metric,
-                      bool shape, Vec6& g, Mat6& H) {
+                      FaceDerivativeMethod method, Vec6& g, Mat6& H) {
+  if (method == FaceDerivativeMethod::ClosedForm) {
+    if (!has_closed_form(stretch, metric)) return false;
+    return face_derivatives_closed_form(mesh_triangle(p[0], p[1], p[2]), s,
+                                        ChordDerivatives(s, u, w), weight, stretch, g, H);
+  }
   const FaceEnergy e(p, s, u, w, weight, stretch, metric);
   const double h = step_length(s, false);
-  if (shape && !metric && !is_cap(s))
+  if (method == FaceDerivativeMethod::ShapeDirections && !metric && !is_cap(s))
     return face_derivatives_shape(e, ChordDerivatives(s, u, w), h, g, H, false, nullptr, false);
   return face_derivatives_full(e, h, g, H, false);
 }
@@ -388,22 +423,33 @@ void NewtonAssembler::face_terms(const AssemblyInput& in, Index f, Index c0) {
   const Vec3 w[3] = {in.W[t[0]], in.W[t[1]], in.W[t[2]]};
   const Vec3 p[3] = {in.positions[t[0]], in.positions[t[1]], in.positions[t[2]]};
   const FaceMetric* metric = in.face_metric ? &in.face_metric[f] : nullptr;
-  const FaceEnergy e(p, s, u, w, in.face_weight[f], *in.stretch, metric);
-  const double h = step_length(s, in.exact);
   Vec6& g = grad_[f - c0];
   Mat6& H = hess_[f - c0];
   Mat6* hx = in.exact ? &hess_exact_[f - c0] : nullptr;
+  auto zero = [&] {
+    g.setZero();
+    H.setZero();
+    if (hx) hx->setZero();
+  };
+  if (has_closed_form(*in.stretch, metric)) {
+    const ChordDerivatives cd(s, u, w);
+    if (!face_derivatives_closed_form(mesh_triangle(p[0], p[1], p[2]), s, cd, in.face_weight[f],
+                                      *in.stretch, g, H))
+      return zero();
+    if (hx) *hx = H;
+    // Caps keep the 6×6 clamp (as with the 28 differences they took before).
+    if (in.chord_projection && !is_cap(s) && project_closed_form(cd, H)) return;
+    clamp_eigenvalues(H);
+    return;
+  }
+  const FaceEnergy e(p, s, u, w, in.face_weight[f], *in.stretch, metric);
+  const double h = step_length(s, in.exact);
   bool ok = !metric && !is_cap(s) &&
             face_derivatives_shape(e, ChordDerivatives(s, u, w), h, g, H, in.chord_projection, hx,
                                    in.exact);
   if (ok && in.chord_projection) return;
   if (!ok) ok = face_derivatives_full(e, h, g, H, in.exact);
-  if (!ok) {
-    g.setZero();
-    H.setZero();
-    if (hx) hx->setZero();
-    return;
-  }
+  if (!ok) return zero();
   if (hx) *hx = H;
   clamp_eigenvalues(H);
 }

@@ -1,8 +1,9 @@
 // Internal: the assembly half of the all-vertex Newton step (global_newton.h). Per-face gradients
-// and 6×6 Hessians of the stretch energy in tangent coordinates — finite differences along the
-// face's three shape directions (rotation invariance: 10 evaluations), or along all six (28, with
-// a sphere metric) — projected to positive semi-definite and scatter-added in face order into a
-// fixed sparse pattern, so the sums do not depend on the thread count.
+// and 6×6 Hessians of the stretch energy in tangent coordinates — in closed form for the exact
+// integral, else finite differences along the face's three shape directions (rotation
+// invariance: 10 evaluations) or along all six (28, with a sphere metric) — projected to positive
+// semi-definite and scatter-added in face order into a fixed sparse pattern, so the sums do not
+// depend on the thread count.
 #pragma once
 
 #include <Eigen/Sparse>
@@ -41,14 +42,24 @@ void assign_face_slots(Pattern& p, const std::vector<Face>& faces, Index nf,
 /// triangle flips (its energy has a pole there). Not positive for a triangle that is not positive.
 double flip_distance(const Vec3 s[3]);
 
+/// How face_derivatives differentiates a face's energy.
+enum class FaceDerivativeMethod {
+  /// The exact integral's closed-form chord derivatives (no metric, Exact, SphereToSurface only).
+  ClosedForm,
+  /// 10 differences along the three shape directions (no metric, no angle above 120°; else
+  /// SixCoordinates).
+  ShapeDirections,
+  /// 28 central differences in the six tangent coordinates.
+  SixCoordinates,
+};
+
 /// Gradient g and unprojected Hessian H of one face's weighted energy in the tangent coordinates
 /// x (q_i = normalize(s_i + x_2i u_i + x_2i+1 w_i); u_i, w_i an orthonormal frame ⊥ s_i) at
-/// x = 0: along the three shape directions (shape = true, no metric, no angle above 120°) or by
-/// the 28-evaluation differences. False where the energy is not finite nearby (or the shape
-/// directions do not exist). What assemble uses before projecting, exposed for tests.
+/// x = 0. False where the energy is not finite nearby (or the method does not apply). What
+/// assemble uses before projecting (the closed form where it applies), exposed for tests.
 bool face_derivatives(const Vec3 p[3], const Vec3 s[3], const Vec3 u[3], const Vec3 w[3],
                       double weight, const StretchOptions& stretch, const FaceMetric* metric,
-                      bool shape, Vec6& g, Mat6& H);
+                      FaceDerivativeMethod method, Vec6& g, Mat6& H);
 
 /// One Newton system's inputs: the map, its tangent frames (U[v], W[v] ⊥ sphere[v]) and how to
 /// differentiate.
