@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 
 #include "globe/core/huge_pages.h"
@@ -45,6 +46,9 @@ void huge_page_factor(cholmod_factor* L, cholmod_common& cc) {
     return;
   if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, L, &cc) || !L->x) return;
   advise_huge_pages(L->x, L->xsize * sizeof(double));
+  // Faulted in here: for the final level that is on the second core, ahead of the factorizations
+  // (horse: 110 MB, 0.2 s of system time in the first factorization otherwise).
+  std::memset(L->x, 0, L->xsize * sizeof(double));
 }
 
 // Nested-dissection order of the free vertices (METIS through CHOLMOD, on the vertex graph
@@ -96,6 +100,32 @@ std::vector<int> nested_dissection(const std::vector<Face>& faces, Index nf,
   return order;
 }
 
+// CHOLMOD postorders the elimination tree after our nested-dissection order. Left in the
+// factor, that permutation costs every factorization two transposes of the matrix (the permuted
+// path of cholmod_factorize); folded into the vertex numbering, the matrix arrives in factor order
+// and is used as stored: the same supernodes and the same factor, bit for bit (horse's final
+// level; with CHOLMOD's own AMD order the factor changed in the last bits, so small systems keep
+// it). The postorder keeps each vertex's two unknowns adjacent (the first is the second's only
+// child in the elimination tree), so it is a vertex permutation; otherwise nothing is folded.
+void fold_postorder(PreparedNewtonSystem& sys, const std::vector<Face>& faces, Index nf) {
+  const cholmod_factor* L = sys.cholesky.factor();
+  if (!L || L->ordering == CHOLMOD_NATURAL || !L->Perm) return;
+  const int* perm = static_cast<const int*>(L->Perm);
+  std::vector<int> position(static_cast<std::size_t>(sys.n_free));
+  for (int j = 0; j < sys.n_free; ++j) {
+    if (perm[2 * j] % 2 != 0 || perm[2 * j + 1] != perm[2 * j] + 1) return;
+    position[perm[2 * j] / 2] = j;
+  }
+  for (int& x : sys.var)
+    if (x >= 0) x = position[x];
+  sys.pattern = build_pattern_matrix(faces, nf, sys.var, 2 * sys.n_free);
+  cholmod_common& cc = sys.cholesky.cholmod();
+  cc.nmethods = 1;
+  cc.method[0].ordering = CHOLMOD_NATURAL;
+  cc.postorder = 0;
+  sys.cholesky.analyzePattern(sys.pattern.matrix);
+}
+
 struct BlasState {
   std::mutex mutex;
   int users = 0;
@@ -119,6 +149,7 @@ void set_up_system(PreparedNewtonSystem& sys, const std::vector<Face>& faces, In
     if (!(fixed && fixed[v])) sys.var[v] = sys.n_free++;
   if (sys.n_free == 0) return;
   SupernodalLLT& cholesky = sys.cholesky;
+  bool nested = false;
   if (sys.n_free >= nested_dissection_vertices) {
     // Unknowns renumbered in nested-dissection order, factorized in that (natural) order.
     const std::vector<int> order =
@@ -130,6 +161,7 @@ void set_up_system(PreparedNewtonSystem& sys, const std::vector<Face>& faces, In
         if (sys.var[v] >= 0) sys.var[v] = rank[sys.var[v]];
       cholesky.cholmod().nmethods = 1;
       cholesky.cholmod().method[0].ordering = CHOLMOD_NATURAL;
+      nested = true;
     }
   }
   sys.pattern = build_pattern_matrix(faces, nf, sys.var, 2 * sys.n_free);
@@ -147,6 +179,7 @@ void set_up_system(PreparedNewtonSystem& sys, const std::vector<Face>& faces, In
   cholesky.cholmod().print = 0;
   // The pattern is fixed, so one symbolic analysis serves every step.
   cholesky.analyzePattern(sys.pattern.matrix);
+  if (nested && cholesky.info() == Eigen::Success) fold_postorder(sys, faces, nf);
   huge_page_factor(cholesky.factor(), cholesky.cholmod());
   sys.analysed = true;
 }

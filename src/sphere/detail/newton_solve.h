@@ -30,7 +30,8 @@ struct PreparedNewtonSystem {
 };
 
 /// Numbers the free vertices (nested-dissection order from nested_dissection_vertices free
-/// vertices on), builds the pattern and runs the symbolic analysis.
+/// vertices on, then CHOLMOD's postorder of it, so that the factor needs no permutation), builds
+/// the pattern, runs the symbolic analysis and faults the factor's memory in.
 void set_up_system(PreparedNewtonSystem& sys, const std::vector<Face>& faces, Index nf, Index nv,
                    const std::uint8_t* fixed, int nested_dissection_vertices);
 
