@@ -51,6 +51,13 @@ foreach(dir ${GLOBE_TEST_STAGES})
   gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endforeach()
 
+# The sphere suite's solve tests read CHOLMOD's factor (tests/sphere/test_newton_solve.cpp, which
+# includes src/sphere/detail/newton_solve.h).
+if(TARGET test_sphere AND TARGET globe::cholmod)
+  target_link_libraries(test_sphere PRIVATE globe::cholmod)
+  target_include_directories(test_sphere PRIVATE ${CMAKE_SOURCE_DIR}/src)
+endif()
+
 # Browser and glTF-validator tests (node + chromium; tests/browser/CMakeLists.txt).
 add_subdirectory(browser)
 # tests/install: the installed package works on its own (label install).

@@ -1,5 +1,7 @@
 #include "sphere/detail/newton_solve.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -21,6 +23,44 @@ int omp_get_max_active_levels() __attribute__((weak));
 }
 
 namespace globe::detail {
+namespace {
+
+// Depth of DirectOpenMpRegions scopes on this thread.
+thread_local int direct_regions = 0;
+
+}  // namespace
+}  // namespace globe::detail
+
+// CHOLMOD (Debian's build) wraps its scatter and gather loops in OpenMP parallel regions: about
+// 28,000 per factorization of horse's final level. Inactive (ScopedSerialBlas), each still costs
+// libgomp a team of one, allocated and freed, and a futex wake-up system call at its end: 30 % of
+// the factorization's CPU time. Inside a DirectOpenMpRegions scope this thread calls the region's
+// body itself, which is what a team of one does (OpenMP sees one thread, orphaned work-sharing),
+// minus the team; elsewhere, and on every other thread, the call goes on to libgomp unchanged.
+// Whether the executable's copy of this symbol is the one CHOLMOD binds to (not, e.g., in a
+// module loaded with local symbols) changes the time only: the factor is the same bit for bit.
+extern "C" __attribute__((visibility("default"))) void GOMP_parallel(void (*fn)(void*), void* data,
+                                                                     unsigned num_threads,
+                                                                     unsigned flags) {
+  using Parallel = void (*)(void (*)(void*), void*, unsigned, unsigned);
+  static const Parallel next = reinterpret_cast<Parallel>(dlsym(RTLD_NEXT, "GOMP_parallel"));
+  if (globe::detail::direct_regions > 0 || !next) {
+    fn(data);
+    return;
+  }
+  next(fn, data, num_threads, flags);
+}
+
+namespace globe::detail {
+
+DirectOpenMpRegions::DirectOpenMpRegions() {
+  ++direct_regions;
+}
+
+DirectOpenMpRegions::~DirectOpenMpRegions() {
+  --direct_regions;
+}
+
 namespace {
 
 // The exact Hessian's Levenberg-Marquardt shift in units of ‖g‖: small enough to keep Newton
@@ -148,6 +188,7 @@ void set_up_system(PreparedNewtonSystem& sys, const std::vector<Face>& faces, In
   for (Index v = 0; v < nv; ++v)
     if (!(fixed && fixed[v])) sys.var[v] = sys.n_free++;
   if (sys.n_free == 0) return;
+  const DirectOpenMpRegions direct;
   SupernodalLLT& cholesky = sys.cholesky;
   bool nested = false;
   if (sys.n_free >= nested_dissection_vertices) {

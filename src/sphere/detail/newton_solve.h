@@ -35,14 +35,28 @@ struct PreparedNewtonSystem {
 void set_up_system(PreparedNewtonSystem& sys, const std::vector<Face>& faces, Index nf, Index nv,
                    const std::uint8_t* fixed, int nested_dissection_vertices);
 
+/// OpenMP parallel regions entered on this thread while an instance lives run as a direct call
+/// of their body (see GOMP_parallel in newton_solve.cpp): for CHOLMOD's many small regions.
+class DirectOpenMpRegions {
+ public:
+  DirectOpenMpRegions();
+  ~DirectOpenMpRegions();
+  DirectOpenMpRegions(const DirectOpenMpRegions&) = delete;
+  DirectOpenMpRegions& operator=(const DirectOpenMpRegions&) = delete;
+};
+
 /// OpenBLAS pinned to one thread and OpenMP made inactive while at least one instance lives
-/// (process-wide settings; the first job in pins them, the last one out restores them).
+/// (process-wide settings; the first job in pins them, the last one out restores them), and
+/// this thread's OpenMP regions called directly.
 class ScopedSerialBlas {
  public:
   ScopedSerialBlas();
   ~ScopedSerialBlas();
   ScopedSerialBlas(const ScopedSerialBlas&) = delete;
   ScopedSerialBlas& operator=(const ScopedSerialBlas&) = delete;
+
+ private:
+  DirectOpenMpRegions direct_;
 };
 
 /// The gauge of an exact step: vertex a does not move, vertex b moves only towards or away from
