@@ -7,7 +7,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <set>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "../../src/sphere/detail/newton_solve.h"
@@ -48,7 +50,9 @@ void fill(TestSystem& t) {
         const int a = std::min(vertex_of[it.row()], vertex_of[it.col()]);
         const int b = std::max(vertex_of[it.row()], vertex_of[it.col()]);
         it.valueRef() = -std::sin(0.37 * a + 1.3 * b) - 0.1;
+        // The pattern is the lower triangle: each entry is in its row and in its column's row.
         row_sum[it.row()] += std::abs(it.value());
+        row_sum[it.col()] += std::abs(it.value());
       }
   for (int c = 0; c < H.outerSize(); ++c)
     for (detail::SpMat::InnerIterator it(H, c); it; ++it)
@@ -71,7 +75,45 @@ TEST(NewtonSolve, FactorOrderSystemSolvesLikeAReferenceCholesky) {
   ASSERT_EQ(reference.info(), Eigen::Success);
   const Eigen::VectorXd y = reference.solve(b);
   EXPECT_LT((x - y).norm(), 1e-10 * y.norm());
-  EXPECT_LT((t.sys.pattern.matrix * x - b).norm(), 1e-10 * b.norm());
+  const Eigen::VectorXd Hx = t.sys.pattern.matrix.selfadjointView<Eigen::Lower>() * x;
+  EXPECT_LT((Hx - b).norm(), 1e-10 * b.norm());
+}
+
+// The pattern holds the lower triangle of the 2×2 blocks of free vertices that share an edge
+// (or are one vertex), each column's rows sorted with its diagonal first: nothing CHOLMOD
+// ignores is assembled.
+TEST(NewtonSolve, PatternIsTheLowerTriangleOfTheVertexBlocks) {
+  TestSystem t;
+  const detail::SpMat& H = t.sys.pattern.matrix;
+  std::set<std::pair<int, int>> expected;  // (row, column), row >= column
+  auto add_block = [&](Index x, Index y) {
+    const int a = t.sys.var[x], b = t.sys.var[y];
+    if (a < 0 || b < 0) return;
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        if (2 * a + i >= 2 * b + j) expected.insert({2 * a + i, 2 * b + j});
+  };
+  for (const Face& f : t.mesh.faces)
+    for (int k = 0; k < 3; ++k) {
+      add_block(f[k], f[k]);
+      add_block(f[k], f[(k + 1) % 3]);
+      add_block(f[(k + 1) % 3], f[k]);
+    }
+  std::set<std::pair<int, int>> stored;
+  for (int c = 0; c < H.outerSize(); ++c) {
+    int previous = -1;
+    for (detail::SpMat::InnerIterator it(H, c); it; ++it) {
+      EXPECT_GT(it.row(), previous);
+      if (previous < 0) {
+        EXPECT_EQ(it.row(), c);
+      }
+      previous = static_cast<int>(it.row());
+      stored.insert({static_cast<int>(it.row()), c});
+    }
+    EXPECT_EQ(t.sys.pattern.diagonal_slot[c], H.outerIndexPtr()[c]);
+  }
+  EXPECT_EQ(static_cast<std::size_t>(H.nonZeros()), stored.size());
+  EXPECT_EQ(stored, expected);
 }
 
 TEST(NewtonSolve, DirectOpenMpRegionsGiveTheSameFactor) {

@@ -344,28 +344,39 @@ Pattern build_pattern_matrix(const std::vector<Face>& faces, Index nf, const std
     count[v] = static_cast<int>(hi - lo);
   }
   Pattern p;
+  // Lower triangle only (CHOLMOD reads no other): column 2k holds rows 2u, 2u+1 of the
+  // neighbours u with var[u] >= k, column 2k+1 the same minus row 2k.
   std::int64_t nnz = 0;
+  std::vector<Index> vertex_of(static_cast<std::size_t>(n_unknowns / 2));
   for (Index v = 0; v < nv; ++v)
-    if (var[v] >= 0) nnz += 4 * static_cast<std::int64_t>(count[v]);
+    if (var[v] >= 0) vertex_of[var[v]] = v;
+  std::vector<int> lower(static_cast<std::size_t>(n_unknowns / 2));  // first row with var >= k
+  for (int k = 0; k < n_unknowns / 2; ++k) {
+    const Index v = vertex_of[k];
+    const int* lo = nbr.data() + start[v];
+    const int* at_k =
+        std::lower_bound(lo, lo + count[v], k, [&](int u, int kk) { return var[u] < kk; });
+    lower[k] = static_cast<int>(at_k - lo);
+    nnz += 4 * static_cast<std::int64_t>(count[v] - lower[k]) - 1;
+  }
   p.matrix.resize(n_unknowns, n_unknowns);
   p.matrix.resizeNonZeros(static_cast<Eigen::Index>(nnz));
   int* outer = p.matrix.outerIndexPtr();
   int* inner = p.matrix.innerIndexPtr();
   double* values = p.matrix.valuePtr();
-  std::vector<Index> vertex_of(static_cast<std::size_t>(n_unknowns / 2));
-  for (Index v = 0; v < nv; ++v)
-    if (var[v] >= 0) vertex_of[var[v]] = v;
   int at = 0;
   p.diagonal_slot.resize(n_unknowns);
   for (int k = 0; k < n_unknowns / 2; ++k) {  // columns in unknown order
     const Index v = vertex_of[k];
     for (int j = 0; j < 2; ++j) {
       outer[2 * k + j] = at;
-      for (int q = 0; q < count[v]; ++q) {
+      p.diagonal_slot[2 * k + j] = at;  // the diagonal is each column's first row
+      for (int q = lower[k]; q < count[v]; ++q) {
         const int ku = var[nbr[start[v] + q]];
-        if (ku == k) p.diagonal_slot[2 * k + j] = at + j;
-        inner[at] = 2 * ku;
-        values[at++] = 0.0;
+        if (ku != k || j == 0) {
+          inner[at] = 2 * ku;
+          values[at++] = 0.0;
+        }
         inner[at] = 2 * ku + 1;
         values[at++] = 0.0;
       }
@@ -385,7 +396,7 @@ void assign_face_slots(Pattern& p, const std::vector<Face>& faces, Index nf,
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) {
         const int va = var[faces[f][a]], vb = var[faces[f][b]];
-        if (va < 0 || vb < 0) {
+        if (va < 0 || vb < 0 || va < vb) {
           slot[3 * a + b] = -1;
           continue;
         }
@@ -489,10 +500,11 @@ void NewtonAssembler::assemble(const AssemblyInput& in, Pattern& pattern, Eigen:
             const int at = slot[3 * a + b];
             if (at < 0) continue;
             const int vb = var[t[b]];
-            const int stride = outer[2 * vb + 1] - outer[2 * vb];
+            // Column 2vb+1 lacks column 2vb's row 2vb: row r sits stride further on.
+            const int stride = outer[2 * vb + 1] - outer[2 * vb] - 1;
             into[at] += hf(2 * a, 2 * b);
             into[at + 1] += hf(2 * a + 1, 2 * b);
-            into[at + stride] += hf(2 * a, 2 * b + 1);
+            if (a != b) into[at + stride] += hf(2 * a, 2 * b + 1);
             into[at + stride + 1] += hf(2 * a + 1, 2 * b + 1);
           }
       };

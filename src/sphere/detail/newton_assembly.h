@@ -19,9 +19,11 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using SpMat = Eigen::SparseMatrix<double>;
 
-/// The 2n×2n Hessian's pattern (both triangles, unknowns 2k, 2k+1 of free vertex k) and, per
-/// face, the value slot of each of its 9 (corner a, corner b) 2×2 blocks: entry (i, j) of block
-/// (a, b) is at slot + i + j · (column length of corner b's unknowns); -1 for a fixed corner.
+/// The 2n×2n Hessian's pattern (its lower triangle, the one CHOLMOD reads: half the scatter and
+/// the memory of both; unknowns 2k, 2k+1 of free vertex k) and, per face, the value slot of each
+/// of its 9 (corner a, corner b) 2×2 blocks: entry (i, j) of block (a, b) is at slot + i + j ·
+/// (column length of corner b's first unknown − 1), entry (0, 1) of a diagonal block is not
+/// stored; -1 for a fixed corner or a block above the diagonal (var of a < var of b).
 struct Pattern {
   SpMat matrix;
   std::vector<int> slot;  // nf × 9
