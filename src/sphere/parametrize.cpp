@@ -171,10 +171,15 @@ namespace {
 
 // Vsplits per insertion batch: a small fraction of the current vertex count, so that few
 // vertices of a batch are placed next to a not yet optimized neighbour. Before a level without
-// Newton steps (above newton_max_vertices) one vsplit each: there the one-vertex relaxation
-// would have to make up for the batch's poorer starting points (docs/sphere.md, "Batches").
+// Newton steps (above newton_max_vertices) the batches are exact instead: a batch ends before
+// the first vsplit that touches its queued visits (VisitScheduler::touches_queue), which gives
+// the map of one vsplit at a time — the one-vertex relaxation there would have to make up for
+// the poorer starting points of ordinary batches (docs/sphere.md, "Batches").
+bool exact_batches(const detail::ParamState& st, double next_level) {
+  return next_level > static_cast<double>(st.options.newton_max_vertices);
+}
 std::size_t batch_size(const detail::ParamState& st, double next_level) {
-  if (next_level > static_cast<double>(st.options.newton_max_vertices)) return 1;
+  if (exact_batches(st, next_level)) return kMaxBatch;
   return std::clamp<std::size_t>(static_cast<std::size_t>(st.refiner.n_vertices()) / kBatchDivisor,
                                  1, kMaxBatch);
 }
@@ -220,9 +225,11 @@ void run_levels(detail::ParamState& st, const Progress& progress,
   const std::size_t n_splits = st.pm.vsplits.size();
   report_progress(progress, "param", 0.0);
   for (std::size_t i = 0; i < n_splits; ++i) {
-    if (batch_left == 0) {
+    const double level_size = std::min(next_level, static_cast<double>(n_total));
+    if (batch_left == 0 ||
+        (exact_batches(st, level_size) && visits.touches_queue(st, st.pm.vsplits[i]))) {
       visits.run(st);
-      batch_left = batch_size(st, std::min(next_level, static_cast<double>(n_total)));
+      batch_left = batch_size(st, level_size);
     }
     --batch_left;
     const Stopwatch split_watch;

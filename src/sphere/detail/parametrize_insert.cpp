@@ -27,7 +27,9 @@ Vec3 tangent_toward(const Vec3& s, const Vec3& q) {
 }  // namespace
 
 VisitScheduler::VisitScheduler(const ParamState& st)
-    : last_round_(static_cast<std::size_t>(st.pm.n_vertices()), -1), threads_(st.threads) {
+    : last_round_(static_cast<std::size_t>(st.pm.n_vertices()), -1),
+      queued_(static_cast<std::size_t>(st.pm.n_vertices()), 0),
+      threads_(st.threads) {
   if (st.threads > 1 && st.options.method == VertexOptimizer::Newton) {
     arena_.emplace(st.threads);
     for (int w = 0; w < st.threads + 1; ++w)
@@ -99,6 +101,7 @@ void VisitScheduler::run(ParamState& st) {
       });
     }
   }
+  for (Index v : queue_) queued_[v] = 0;
   queue_.clear();
   task_start_.clear();
   st.result.seconds_insertion += watch.seconds();
@@ -127,10 +130,23 @@ void VisitScheduler::queue_split(const ParamState& st, Index vt) {
   ring_.erase(std::unique(ring_.begin(), ring_.end()), ring_.end());
   task_start_.push_back(queue_.size());
   queue_.push_back(vt);
+  queued_[vt] = 1;
+  for (Index u : ring_) queued_[u] = 1;
   for (int pass = 0; pass < st.schedule.ring_passes; ++pass) {
     for (Index u : ring_) queue_.push_back(u);
     queue_.push_back(vt);
   }
+}
+
+bool VisitScheduler::touches_queue(const ParamState& st, const Vsplit& split) const {
+  if (queue_.empty()) return false;
+  const std::vector<Face>& faces = st.refiner.faces();
+  for (Index f : st.refiner.vertex_faces(split.vs))
+    for (Index a : faces[f])
+      for (Index g : st.refiner.vertex_faces(a))
+        for (Index b : faces[g])
+          if (queued_[b]) return true;
+  return false;
 }
 
 }  // namespace globe::detail

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -31,6 +32,12 @@ class VisitScheduler {
   bool empty() const { return queue_.empty(); }
   /// Queues the visits of new vertex `vt` as one task: vt, then ring_passes × (its ring, vt).
   void queue_split(const ParamState& state, Index vt);
+  /// Whether vsplit `split` (not yet applied) could interact with a queued task: a vertex of
+  /// the closed 2-ring of split.vs — which holds every vertex its placement and visits read, and
+  /// every vertex whose faces its refinement changes — is written by a queued task. Vsplits that
+  /// do not are independent of the queue: applying them before the queue runs gives exactly
+  /// the map of running the queue first (the batch is equivalent to one vsplit at a time).
+  bool touches_queue(const ParamState& state, const Vsplit& split) const;
   /// Runs every queued visit (counted in state.result) and empties the queue.
   void run(ParamState& state);
 
@@ -42,6 +49,7 @@ class VisitScheduler {
   std::vector<Index> queue_;             // the visits, task after task
   std::vector<std::size_t> task_start_;  // task t = queue_[task_start_[t], task_start_[t + 1])
   std::vector<int> last_round_;          // per vertex: the latest round that wrote it, or -1
+  std::vector<std::uint8_t> queued_;     // per vertex: written by a queued task
   std::vector<int> round_of_;            // per task
   std::vector<int> by_round_;            // tasks sorted by round (stable)
   std::vector<int> round_start_;         // round k = by_round_[round_start_[k], ...[k + 1])

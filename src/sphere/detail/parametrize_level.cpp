@@ -120,9 +120,10 @@ void relax_level(ParamState& st, const LevelRelaxation& level, PreparedNewtonSys
   record.healed_vertices = heal_worst_spots(st);
   SphereParamResult& r = st.result;
   if (level.newton_steps > 0 && st.refiner.n_vertices() > st.options.newton_max_vertices) {
-    const RelaxStats rs = relax_vertices(
-        st.relax_problem, st.relaxer, {}, kLargeLevelThreshold,
-        kLargeLevelVisitsPerVertex * static_cast<std::int64_t>(st.relax_problem.n_vertices));
+    const RelaxStats rs = relax_sweeps(
+        st.relax_problem, st.relaxer, kLargeLevelThreshold,
+        kLargeLevelVisitsPerVertex * static_cast<std::int64_t>(st.relax_problem.n_vertices),
+        st.threads);
     r.vertex_visits += rs.visits;
   } else if (level.newton_steps > 0) {
     newton_steps(st, level, prepared, record);

@@ -1,8 +1,15 @@
 #include "sphere/detail/relax.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <queue>
 
 namespace globe::detail {
@@ -20,6 +27,20 @@ constexpr double kDefaultHintStep = 0.1;
 constexpr int kHintSteps = 80;
 // Bisections of the arc from that point toward the centroid (2^-40 of the arc).
 constexpr int kArcBisections = 40;
+// relax_sweeps: rounds with fewer vertices than this run on the calling thread (starting the
+// workers costs more than a few visits).
+constexpr std::size_t kMinParallelRound = 64;
+// ... and the others in tasks of this many visits (a visit is a few microseconds).
+constexpr std::size_t kVisitsPerTask = 16;
+// Each sweep visits this fraction of the pending vertices, those of highest priority: closer to
+// the queue's order than sweeping all (gargoyle at 480k faces: S → M 0.7457797 with 707.8k
+// visits at 1/4, 0.7457774 with 710.2k at 1, the queue 0.7457778 with 701.4k).
+constexpr double kSweepFraction = 0.25;
+
+// Relative star-energy change of a move: the priority it adds to the vertex and its neighbours.
+double relative_change(const MoveOutcome& o) {
+  return (o.energy_before - o.energy_after) / std::max(o.energy_before, 1e-300);
+}
 
 }  // namespace
 
@@ -140,7 +161,7 @@ RelaxStats relax_vertices(const RelaxProblem& pr, VertexRelaxer& relaxer,
     if (!o.moved) continue;
     ++stats.moves;
     pr.sphere[v] = o.point;
-    const double delta = (o.energy_before - o.energy_after) / std::max(o.energy_before, 1e-300);
+    const double delta = relative_change(o);
     push(v, prio[v] + delta);
     for (Index f : pr.vertex_faces(v)) {
       for (Index u : faces[f]) {
@@ -149,6 +170,114 @@ RelaxStats relax_vertices(const RelaxProblem& pr, VertexRelaxer& relaxer,
         if (std::isfinite(prio[u])) push(u, prio[u] + 0.5 * delta);
       }
     }
+  }
+  return stats;
+}
+
+RelaxStats relax_sweeps(const RelaxProblem& pr, VertexRelaxer& relaxer, double threshold,
+                        std::int64_t max_visits, int threads) {
+  RelaxStats stats;
+  const std::vector<Face>& faces = *pr.faces;
+  const Index n = pr.n_vertices;
+  if (relaxer.method() != VertexOptimizer::Newton) threads = 1;
+  // Per-worker copies of the relaxer (scratch only: the Newton move draws no random numbers).
+  std::vector<std::unique_ptr<VertexRelaxer>> workers;
+  std::optional<tbb::task_arena> arena;
+  if (threads > 1) {
+    arena.emplace(threads);
+    for (int w = 0; w <= threads; ++w) workers.push_back(std::make_unique<VertexRelaxer>(relaxer));
+  }
+  std::vector<double> prio(n, kInf), delta(n, 0.0);
+  if (pr.fixed)
+    for (Index v = 0; v < n; ++v)
+      if (pr.fixed[v]) prio[v] = 0.0;
+  std::vector<int> round(n, -1);
+  std::vector<Index> sweep, by_round;
+  std::vector<double> cut;
+  std::vector<std::size_t> round_start;
+  for (;;) {
+    sweep.clear();
+    for (Index v = 0; v < n; ++v)
+      if (prio[v] >= threshold) sweep.push_back(v);
+    if (sweep.empty()) break;
+    if (sweep.size() > 1) {
+      // Only the pending vertices with the highest priorities (ties included), as the queue
+      // would take them first: the visits go where the map still changes.
+      cut.clear();
+      for (Index v : sweep) cut.push_back(prio[v]);
+      const std::size_t k = static_cast<std::size_t>(kSweepFraction * (cut.size() - 1));
+      std::nth_element(cut.begin(), cut.begin() + k, cut.end(), std::greater<double>());
+      const double bar = cut[k];
+      std::size_t w = 0;
+      for (Index v : sweep)
+        if (prio[v] >= bar) sweep[w++] = v;
+      sweep.resize(w);
+    }
+    if (stats.visits + static_cast<std::int64_t>(sweep.size()) > max_visits) {
+      stats.converged = false;
+      sweep.resize(static_cast<std::size_t>(std::max<std::int64_t>(max_visits - stats.visits, 0)));
+      if (sweep.empty()) break;
+    }
+    // Rounds: one after the latest neighbour earlier in the sweep (round[] is -1 for vertices
+    // not yet assigned in this sweep, and for those not in it).
+    int n_rounds = 0;
+    for (Index v : sweep) {
+      int r = 0;
+      for (Index f : pr.vertex_faces(v))
+        for (Index u : faces[f])
+          if (u != v) r = std::max(r, round[u] + 1);
+      round[v] = r;
+      n_rounds = std::max(n_rounds, r + 1);
+    }
+    round_start.assign(static_cast<std::size_t>(n_rounds) + 1, 0);
+    for (Index v : sweep) ++round_start[static_cast<std::size_t>(round[v]) + 1];
+    for (int k = 0; k < n_rounds; ++k) round_start[k + 1] += round_start[k];
+    by_round.resize(sweep.size());
+    {
+      std::vector<std::size_t> fill(round_start.begin(), round_start.end() - 1);
+      for (Index v : sweep) by_round[fill[static_cast<std::size_t>(round[v])]++] = v;
+    }
+    for (Index v : sweep) round[v] = -1;
+    auto visit = [&](VertexRelaxer& rx, Index v) {
+      rx.gather(v, pr.vertex_faces(v), faces, pr.positions, pr.sphere, pr.face_weight,
+                pr.face_metric);
+      const MoveOutcome o = rx.optimize(pr.sphere[v]);
+      delta[v] = -1.0;  // not moved
+      if (!o.moved) return;
+      pr.sphere[v] = o.point;
+      delta[v] = relative_change(o);
+    };
+    for (int k = 0; k < n_rounds; ++k) {
+      const std::size_t lo = round_start[k], hi = round_start[k + 1];
+      if (threads <= 1 || hi - lo < kMinParallelRound) {
+        for (std::size_t j = lo; j < hi; ++j) visit(relaxer, by_round[j]);
+      } else {
+        arena->execute([&] {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(lo, hi, kVisitsPerTask),
+                            [&](const tbb::blocked_range<std::size_t>& br) {
+                              const int slot = std::clamp(
+                                  tbb::this_task_arena::current_thread_index(), 0, threads);
+                              VertexRelaxer& rx = *workers[static_cast<std::size_t>(slot)];
+                              for (std::size_t j = br.begin(); j < br.end(); ++j)
+                                visit(rx, by_round[j]);
+                            });
+        });
+      }
+      // Priorities as relax_vertices updates them, in the round's (id) order.
+      for (std::size_t j = lo; j < hi; ++j) {
+        const Index v = by_round[j];
+        ++stats.visits;
+        prio[v] = 0.0;
+        if (delta[v] < 0.0) continue;
+        ++stats.moves;
+        prio[v] = delta[v];
+        for (Index f : pr.vertex_faces(v))
+          for (Index u : faces[f])
+            if (u != v && std::isfinite(prio[u]) && !(pr.fixed && pr.fixed[u]))
+              prio[u] += 0.5 * delta[v];
+      }
+    }
+    if (!stats.converged) break;
   }
   return stats;
 }

@@ -13,8 +13,8 @@
 
 #include "globe/core/types.h"
 #include "globe/sphere/optimize.h"
-#include "sphere/detail/relax_moves.h"
-#include "sphere/detail/stretch_plan.h"
+#include "relax_moves.h"  // same directory: the tests include this header by path
+#include "stretch_plan.h"
 
 namespace globe::detail {
 
@@ -46,6 +46,7 @@ class VertexRelaxer {
   /// Distance from p to the nearest ring vertex.
   double local_scale(const Vec3& p) const;
   bool empty() const { return star_.empty(); }
+  VertexOptimizer method() const { return method_; }
 
   using Outcome = MoveOutcome;
   /// One optimization of the gathered vertex from its current point p (relax_moves.h: Newton
@@ -92,5 +93,15 @@ struct RelaxStats {
 /// max_visits visits.
 RelaxStats relax_vertices(const RelaxProblem& problem, VertexRelaxer& relaxer,
                           std::span<const Index> seeds, double threshold, std::int64_t max_visits);
+
+/// The same relaxation as relax_vertices from all vertices, in sweeps instead of a queue, on
+/// `threads` workers: each sweep visits, in id order, every vertex whose priority (as
+/// relax_vertices keeps it) is >= threshold, until none is or max_visits visits are done. A
+/// sweep runs in rounds — a vertex one round after its latest earlier neighbour in the sweep —
+/// so a round's vertices are pairwise non-adjacent and the sweep gives exactly the map of
+/// visiting its vertices one after another: the result does not depend on the thread count.
+/// PaperLineSearch (one random generator) runs on the calling thread.
+RelaxStats relax_sweeps(const RelaxProblem& problem, VertexRelaxer& relaxer, double threshold,
+                        std::int64_t max_visits, int threads);
 
 }  // namespace globe::detail
