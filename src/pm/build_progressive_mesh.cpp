@@ -17,6 +17,10 @@
 #include <string>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include "globe/core/error.h"
 #include "globe/core/timer.h"
 #include "globe/pm/progressive_mesh.h"
@@ -102,6 +106,27 @@ struct Evaluation {
   double cost = 0.0;
 };
 
+// Per-thread scratch of a vertex's collapse evaluation: its fan and the neighbour marks (for the
+// link condition).
+struct FanScratch {
+  std::vector<FanFace> fan;
+  std::vector<std::uint32_t> mark;
+  std::uint32_t stamp = 0;
+  std::int64_t rejected = 0;  // evaluations that failed a test
+};
+
+// The best collapse of one vertex: target -1 if none is legal.
+struct BestCollapse {
+  Index target = -1;
+  double cost = 0.0;
+};
+
+// The initial costs are computed in parallel (each vertex's own slot) and queued in vertex
+// order, so the heap does not depend on the thread count; below this many vertices in one
+// thread.
+constexpr Index kParallelVertices = 20000;
+constexpr Index kVerticesPerTask = 1024;
+
 enum class Mode { Strict = 0, Relaxed = 1, Topology = 2 };
 
 class Simplifier {
@@ -142,7 +167,7 @@ class Simplifier {
     target_.assign(nv, -1);
     best_cost_.assign(nv, 0.0);
     version_.assign(nv, 0);
-    mark_.assign(nv, 0);
+    main_.mark.assign(nv, 0);
     alive_vertices_ = nv;
     cos_strict_ = std::cos(options.max_normal_change_deg * kPi / 180.0);
     cos_relaxed_ = std::cos(options.relaxed_max_normal_change_deg * kPi / 180.0);
@@ -180,9 +205,9 @@ class Simplifier {
       const Index u = top.vertex;
       if (top.version != version_[u]) continue;
       const Index v = target_[u];
-      prepare_fan(u);
+      prepare_fan(u, main_);
       Evaluation e;
-      if (!evaluate(u, v, e)) {
+      if (!evaluate(u, v, e, main_)) {
         ++result.n_rejected_collapses;
         recompute(u);
         continue;
@@ -276,18 +301,37 @@ class Simplifier {
  private:
   void rebuild_heap() {
     heap_ = {};
-    for (Index u = 0; u < static_cast<Index>(vf_.size()); ++u)
-      if (!vf_[u].empty()) recompute(u);
+    const Index nv = static_cast<Index>(vf_.size());
+    std::vector<BestCollapse> best(static_cast<std::size_t>(nv));
+    if (nv < kParallelVertices) {
+      for (Index u = 0; u < nv; ++u)
+        if (!vf_[u].empty()) best[u] = best_collapse(u, main_);
+    } else {
+      tbb::enumerable_thread_specific<FanScratch> scratch([nv] {
+        FanScratch s;
+        s.mark.assign(static_cast<std::size_t>(nv), 0);
+        return s;
+      });
+      tbb::parallel_for(tbb::blocked_range<Index>(0, nv, kVerticesPerTask),
+                        [&](const tbb::blocked_range<Index>& r) {
+                          FanScratch& s = scratch.local();
+                          for (Index u = r.begin(); u < r.end(); ++u)
+                            if (!vf_[u].empty()) best[u] = best_collapse(u, s);
+                        });
+      for (const FanScratch& s : scratch) main_.rejected += s.rejected;
+    }
+    for (Index u = 0; u < nv; ++u)
+      if (!vf_[u].empty()) queue_best(u, best[u]);
   }
 
   // Gathers the fan of u (each face as u, a, b in CCW order, with its current normal) and marks
   // the neighbours of u with a fresh stamp (for the link condition). evaluate() reads both.
-  void prepare_fan(Index u) {
-    if (++stamp_ == 0) {
-      std::fill(mark_.begin(), mark_.end(), 0);
-      stamp_ = 1;
+  void prepare_fan(Index u, FanScratch& s) const {
+    if (++s.stamp == 0) {
+      std::fill(s.mark.begin(), s.mark.end(), 0);
+      s.stamp = 1;
     }
-    fan_.clear();
+    s.fan.clear();
     const Vec3& pu = p_[u];
     for (Index f : vf_[u]) {
       const Face& t = faces_[f];
@@ -301,15 +345,21 @@ class Simplifier {
       ff.n_old = (pa - pu).cross(pb - pu);
       ff.len_old = ff.n_old.norm();
       ff.ab2 = (pa - pb).squaredNorm();
-      mark_[ff.a] = stamp_;
-      fan_.push_back(ff);
+      s.mark[ff.a] = s.stamp;
+      s.fan.push_back(ff);
+      // evaluate(u, a) reads a's quadric and face list at random places: start those loads
+      // now (the PM build waits on memory, not arithmetic; a hint, no change in results).
+      __builtin_prefetch(&q_[ff.a]);
+      __builtin_prefetch(reinterpret_cast<const char*>(&q_[ff.a]) + sizeof(Quadric) - 1);
+      __builtin_prefetch(&vf_[ff.a]);
     }
+    for (const FanFace& ff : s.fan) __builtin_prefetch(vf_[ff.a].data());
   }
 
   // Legality and cost of the half-edge collapse u -> v; needs prepare_fan(u) first.
-  bool evaluate(Index u, Index v, Evaluation& e) const {
+  bool evaluate(Index u, Index v, Evaluation& e, const FanScratch& s) const {
     e.fl = e.fr = -1;
-    for (const FanFace& ff : fan_) {
+    for (const FanFace& ff : s.fan) {
       if (ff.a == v) {
         e.fr = ff.f;
         e.vr = ff.b;
@@ -324,7 +374,7 @@ class Simplifier {
     int common = 0;
     for (Index f : vf_[v]) {
       const Face& t = faces_[f];
-      if (mark_[t[(slot_of(t, v) + 1) % 3]] == stamp_ && ++common > 2) return false;
+      if (s.mark[t[(slot_of(t, v) + 1) % 3]] == s.stamp && ++common > 2) return false;
     }
     if (common != 2) return false;
 
@@ -333,7 +383,7 @@ class Simplifier {
     double q_min = 1.0;
     const double cos_limit = mode_ == Mode::Strict ? cos_strict_ : cos_relaxed_;
     const double q_limit = mode_ == Mode::Strict ? options_.min_triangle_quality : 1e-9;
-    for (const FanFace& ff : fan_) {
+    for (const FanFace& ff : s.fan) {
       if (ff.f == e.fl || ff.f == e.fr) continue;
       const Vec3 da = p_[ff.a] - pv;
       const Vec3 db = p_[ff.b] - pv;
@@ -391,30 +441,36 @@ class Simplifier {
     return (p_[b] - pv).dot((p_[a] - pv).cross(p_[c] - pv));
   }
 
-  void recompute(Index u) {
-    ++version_[u];
-    target_[u] = -1;
-    prepare_fan(u);
+  // The cheapest legal collapse of u (ties: the lowest target id); reads only the mesh.
+  BestCollapse best_collapse(Index u, FanScratch& s) const {
+    prepare_fan(u, s);
     Evaluation e;
-    double best = 0.0;
-    Index best_v = -1;
-    for (std::size_t k = 0; k < fan_.size(); ++k) {
-      const Index v = fan_[k].a;
-      if (!evaluate(u, v, e)) {
-        ++n_rejected_;
+    BestCollapse best;
+    for (std::size_t k = 0; k < s.fan.size(); ++k) {
+      const Index v = s.fan[k].a;
+      if (!evaluate(u, v, e, s)) {
+        ++s.rejected;
         continue;
       }
       e.cost = comparable_cost(e.cost);
-      if (best_v < 0 || e.cost < best || (e.cost == best && v < best_v)) {
-        best = e.cost;
-        best_v = v;
+      if (best.target < 0 || e.cost < best.cost || (e.cost == best.cost && v < best.target)) {
+        best.cost = e.cost;
+        best.target = v;
       }
     }
-    if (best_v < 0) return;
-    target_[u] = best_v;
-    best_cost_[u] = best;
-    heap_.push({best, u, version_[u]});
+    return best;
   }
+
+  void queue_best(Index u, const BestCollapse& best) {
+    ++version_[u];
+    target_[u] = -1;
+    if (best.target < 0) return;
+    target_[u] = best.target;
+    best_cost_[u] = best.cost;
+    heap_.push({best.cost, u, version_[u]});
+  }
+
+  void recompute(Index u) { queue_best(u, best_collapse(u, main_)); }
 
   static void erase_face(std::vector<Index>& list, Index f) {
     auto it = std::find(list.begin(), list.end(), f);
@@ -467,10 +523,10 @@ class Simplifier {
         recompute(w);
         continue;
       }
-      prepare_fan(w);
+      prepare_fan(w, main_);
       Evaluation ew;
-      if (!evaluate(w, v, ew)) {
-        ++n_rejected_;
+      if (!evaluate(w, v, ew, main_)) {
+        ++main_.rejected;
         continue;
       }
       ew.cost = comparable_cost(ew.cost);
@@ -491,19 +547,17 @@ class Simplifier {
   std::vector<Quadric> q_;
   std::vector<Index> target_;
   std::vector<std::uint32_t> version_;
-  std::vector<std::uint32_t> mark_;
-  std::uint32_t stamp_ = 0;
+  FanScratch main_;  // the calling thread's
   std::priority_queue<HeapEntry> heap_;
   std::vector<Index> ring_, u_ring_;
   std::vector<double> best_cost_;
-  std::vector<FanFace> fan_;
   std::vector<Collapse> records_;
   Index alive_vertices_ = 0;
   Mode mode_ = Mode::Strict;
   double cos_strict_ = 0.5, cos_relaxed_ = -0.9;
 
  public:
-  Index n_rejected_ = 0;
+  std::int64_t n_rejected() const { return main_.rejected; }
 };
 
 void check_options(const ProgressiveMeshOptions& o, const Mesh& mesh) {
@@ -549,7 +603,7 @@ ProgressiveMeshResult build_progressive_mesh(const Mesh& mesh,
   report_progress(progress, "progressive mesh", 0.0);
   ProgressiveMeshResult result;
   simplifier.run(result, progress);
-  result.n_rejected_collapses += simplifier.n_rejected_;
+  result.n_rejected_collapses += static_cast<Index>(simplifier.n_rejected());
   result.pm = simplifier.make_progressive_mesh(mesh);
   report_progress(progress, "progressive mesh", 1.0);
   result.seconds = timer.seconds();
