@@ -28,7 +28,7 @@ Vec3 tangent_toward(const Vec3& s, const Vec3& q) {
 
 VisitScheduler::VisitScheduler(const ParamState& st)
     : last_round_(static_cast<std::size_t>(st.pm.n_vertices()), -1),
-      queued_(static_cast<std::size_t>(st.pm.n_vertices()), 0),
+      reach_(static_cast<std::size_t>(st.pm.n_vertices()), 0),
       threads_(st.threads) {
   if (st.threads > 1 && st.options.method == VertexOptimizer::Newton) {
     arena_.emplace(st.threads);
@@ -101,7 +101,9 @@ void VisitScheduler::run(ParamState& st) {
       });
     }
   }
-  for (Index v : queue_) queued_[v] = 0;
+  for (Index v : reached_) reach_[v] = 0;
+  reached_.clear();
+  reach_tasks_ = 0;
   queue_.clear();
   task_start_.clear();
   st.result.seconds_insertion += watch.seconds();
@@ -130,22 +132,29 @@ void VisitScheduler::queue_split(const ParamState& st, Index vt) {
   ring_.erase(std::unique(ring_.begin(), ring_.end()), ring_.end());
   task_start_.push_back(queue_.size());
   queue_.push_back(vt);
-  queued_[vt] = 1;
-  for (Index u : ring_) queued_[u] = 1;
   for (int pass = 0; pass < st.schedule.ring_passes; ++pass) {
     for (Index u : ring_) queue_.push_back(u);
     queue_.push_back(vt);
   }
 }
 
-bool VisitScheduler::touches_queue(const ParamState& st, const Vsplit& split) const {
+bool VisitScheduler::touches_queue(const ParamState& st, const Vsplit& split) {
   if (queue_.empty()) return false;
   const std::vector<Face>& faces = st.refiner.faces();
+  for (; reach_tasks_ < task_start_.size(); ++reach_tasks_) {
+    const std::size_t end =
+        reach_tasks_ + 1 < task_start_.size() ? task_start_[reach_tasks_ + 1] : queue_.size();
+    for (std::size_t q = task_start_[reach_tasks_]; q < end; ++q)
+      for (Index f : st.refiner.vertex_faces(queue_[q]))
+        for (Index x : faces[f])
+          if (!reach_[x]) {
+            reach_[x] = 1;
+            reached_.push_back(x);
+          }
+  }
   for (Index f : st.refiner.vertex_faces(split.vs))
-    for (Index a : faces[f])
-      for (Index g : st.refiner.vertex_faces(a))
-        for (Index b : faces[g])
-          if (queued_[b]) return true;
+    for (Index x : faces[f])
+      if (reach_[x]) return true;
   return false;
 }
 

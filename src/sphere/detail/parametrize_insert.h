@@ -37,7 +37,10 @@ class VisitScheduler {
   /// every vertex whose faces its refinement changes — is written by a queued task. Vsplits that
   /// do not are independent of the queue: applying them before the queue runs gives exactly
   /// the map of running the queue first (the batch is equivalent to one vsplit at a time).
-  bool touches_queue(const ParamState& state, const Vsplit& split) const;
+  /// Tested as: the closed 1-ring of split.vs meets the closed 1-rings of the queued writes
+  /// (marked here for the tasks queued since the last call, in the topology they were queued
+  /// in, which the independent vsplits since then did not change).
+  bool touches_queue(const ParamState& state, const Vsplit& split);
   /// Runs every queued visit (counted in state.result) and empties the queue.
   void run(ParamState& state);
 
@@ -49,7 +52,9 @@ class VisitScheduler {
   std::vector<Index> queue_;             // the visits, task after task
   std::vector<std::size_t> task_start_;  // task t = queue_[task_start_[t], task_start_[t + 1])
   std::vector<int> last_round_;          // per vertex: the latest round that wrote it, or -1
-  std::vector<std::uint8_t> queued_;     // per vertex: written by a queued task
+  std::vector<std::uint8_t> reach_;      // per vertex: in the closed 1-ring of a queued write
+  std::vector<Index> reached_;           // the vertices marked in reach_
+  std::size_t reach_tasks_ = 0;          // tasks whose writes' 1-rings are marked
   std::vector<int> round_of_;            // per task
   std::vector<int> by_round_;            // tasks sorted by round (stable)
   std::vector<int> round_start_;         // round k = by_round_[round_start_[k], ...[k + 1])
