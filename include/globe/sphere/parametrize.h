@@ -66,7 +66,7 @@ struct SphereParamOptions {
   /// numbers: docs/robustness.md.
   bool reproducible = false;
   /// Levels with more vertices than this replace the all-vertex Newton steps by a one-vertex
-  /// priority-queue relaxation (up to 4 visits per vertex): the sparse Cholesky grows like
+  /// relaxation in parallel sweeps (up to 4 visits per vertex): the sparse Cholesky grows like
   /// n^1.5 and dominates beyond ~200k vertices, while coarse-to-fine has already fixed the
   /// low frequencies there.
   Index newton_max_vertices = 200000;
