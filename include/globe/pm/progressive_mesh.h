@@ -110,8 +110,9 @@ struct ProgressiveMeshResult {
 
 /// Simplifies a closed, genus-0, 2-manifold triangle mesh (#V >= 4, #F = 2 #V - 4, faces CCW) to a
 /// tetrahedron by half-edge collapses and records the vertex splits. Attributes (normals, colors,
-/// texcoords, hole flags) are carried. Deterministic (single-threaded, ties broken by vertex id).
-/// Throws globe::Error(InvalidInput) naming the problem if the mesh is not a closed, connected,
+/// texcoords, hole flags) are carried. Deterministic (ties broken by vertex id; the initial costs
+/// are computed on all cores, the collapses on one: the same result for any thread count). Throws
+/// globe::Error(InvalidInput) naming the problem if the mesh is not a closed, connected,
 /// consistently oriented genus-0 manifold or the options are out of range; "cancelled" if
 /// `progress` returns false.
 ProgressiveMeshResult build_progressive_mesh(const Mesh& mesh,
