@@ -27,7 +27,7 @@ struct ParamSchedule {
   double level_tolerance = 1e-3;
   /// The same for the final level.
   int final_newton_steps = 30;
-  double final_tolerance = 2e-4;
+  double final_tolerance = 4e-4;
   /// After the final level's Newton steps: a one-vertex priority-queue pass that stops when the
   /// largest pending relative star-energy change is below this (>= 1: no such pass).
   double final_pass_threshold = 1.0;
@@ -58,7 +58,7 @@ inline constexpr std::array<ParamSchedule, 6> kParamSchedules = {{
      .level_newton_steps = 30,
      .level_tolerance = 1e-3,
      .final_newton_steps = 10,
-     .final_tolerance = 3e-4,
+     .final_tolerance = 4e-4,
      .final_pass_threshold = 1.0,
      .max_piece_chord = 0.3,
      .chord_space_projection = true},
@@ -67,7 +67,7 @@ inline constexpr std::array<ParamSchedule, 6> kParamSchedules = {{
      .level_newton_steps = 30,
      .level_tolerance = 1e-3,
      .final_newton_steps = 30,
-     .final_tolerance = 2e-4,
+     .final_tolerance = 4e-4,
      .final_pass_threshold = 1.0,
      .max_piece_chord = 0.3,
      .chord_space_projection = true},
