@@ -27,7 +27,9 @@ Vec3 tangent_toward(const Vec3& s, const Vec3& q) {
 }  // namespace
 
 VisitScheduler::VisitScheduler(const ParamState& st)
-    : last_round_(static_cast<std::size_t>(st.pm.n_vertices()), -1), threads_(st.threads) {
+    : last_round_(static_cast<std::size_t>(st.pm.n_vertices()), -1),
+      reach_(static_cast<std::size_t>(st.pm.n_vertices()), 0),
+      threads_(st.threads) {
   if (st.threads > 1 && st.options.method == VertexOptimizer::Newton) {
     arena_.emplace(st.threads);
     for (int w = 0; w < st.threads + 1; ++w)
@@ -99,6 +101,9 @@ void VisitScheduler::run(ParamState& st) {
       });
     }
   }
+  for (Index v : reached_) reach_[v] = 0;
+  reached_.clear();
+  reach_tasks_ = 0;
   queue_.clear();
   task_start_.clear();
   st.result.seconds_insertion += watch.seconds();
@@ -131,6 +136,26 @@ void VisitScheduler::queue_split(const ParamState& st, Index vt) {
     for (Index u : ring_) queue_.push_back(u);
     queue_.push_back(vt);
   }
+}
+
+bool VisitScheduler::touches_queue(const ParamState& st, const Vsplit& split) {
+  if (queue_.empty()) return false;
+  const std::vector<Face>& faces = st.refiner.faces();
+  for (; reach_tasks_ < task_start_.size(); ++reach_tasks_) {
+    const std::size_t end =
+        reach_tasks_ + 1 < task_start_.size() ? task_start_[reach_tasks_ + 1] : queue_.size();
+    for (std::size_t q = task_start_[reach_tasks_]; q < end; ++q)
+      for (Index f : st.refiner.vertex_faces(queue_[q]))
+        for (Index x : faces[f])
+          if (!reach_[x]) {
+            reach_[x] = 1;
+            reached_.push_back(x);
+          }
+  }
+  for (Index f : st.refiner.vertex_faces(split.vs))
+    for (Index x : faces[f])
+      if (reach_[x]) return true;
+  return false;
 }
 
 }  // namespace globe::detail
