@@ -48,6 +48,8 @@ ParamSchedule effective_schedule(const SphereParamOptions& options) {
     // copy into another basin (docs/robustness.md, "Alternatives measured").
     sch.final_newton_steps = kReproducibleFinalSteps;
     sch.final_tolerance = kReproducibleFinalTolerance;
+    // The final level is at its minimum already: a polish would only heal, moving the map off it.
+    sch.polish_newton_steps = 0;
   }
   return sch;
 }
@@ -206,10 +208,25 @@ bool insert_vertex(detail::ParamState& st, std::size_t i, detail::VisitScheduler
   return flushed;
 }
 
-// The level loop (paper §3.5): vsplits in batches (parametrize_insert.h), a level each time #V
-// has grown by level_growth (parametrize_level.h), the final level at the input's #V.
-void run_levels(detail::ParamState& st, const Progress& progress,
-                const std::function<detail::PreparedNewtonSystemPtr()>& final_system) {
+// The second path's schedule: the row with its second_path_ fields as the path's.
+ParamSchedule second_path_schedule(const ParamSchedule& sch) {
+  ParamSchedule s = sch;
+  s.ring_passes = sch.second_path_ring_passes;
+  s.level_growth = sch.second_path_growth;
+  s.level_newton_steps = sch.second_path_level_steps;
+  s.level_tolerance = sch.second_path_level_tolerance;
+  return s;
+}
+
+bool has_polish(const ParamSchedule& sch) {
+  return sch.second_path_growth > 0.0 || sch.polish_newton_steps > 0;
+}
+
+// One coarse-to-fine path (paper §3.5): vsplits in batches (parametrize_insert.h), a level each
+// time #V has grown by level_growth (parametrize_level.h), the final level at the input's #V.
+// Progress goes from `from` to `to`.
+void run_path(detail::ParamState& st, const Progress& progress, double from, double to,
+              const std::function<detail::PreparedNewtonSystem*()>& final_system) {
   const ParamSchedule& sch = st.schedule;
   const Index n_total = st.pm.n_vertices();
   const detail::LevelRelaxation level{sch.level_newton_steps, sch.level_tolerance, 1.0};
@@ -218,7 +235,7 @@ void run_levels(detail::ParamState& st, const Progress& progress,
   detail::VisitScheduler visits(st);
   std::size_t batch_left = 0;
   const std::size_t n_splits = st.pm.vsplits.size();
-  report_progress(progress, "param", 0.0);
+  report_progress(progress, "param", from);
   for (std::size_t i = 0; i < n_splits; ++i) {
     if (batch_left == 0) {
       visits.run(st);
@@ -234,14 +251,76 @@ void run_levels(detail::ParamState& st, const Progress& progress,
       detail::relax_level(st, level, nullptr);
       next_level *= sch.level_growth;
     }
-    if (i % kProgressEvery == 0) report_progress(progress, "param", double(i) / double(n_splits));
+    if (i % kProgressEvery == 0)
+      report_progress(progress, "param", from + (to - from) * double(i) / double(n_splits));
   }
   visits.run(st);
-  detail::PreparedNewtonSystemPtr prepared = final_system();
-  detail::relax_level(st, {sch.final_newton_steps, sch.final_tolerance, sch.final_pass_threshold},
-                      prepared.get());
-  prepared.reset();
+  // With a polish, the one-vertex pass comes after it (the end of the run).
+  const double pass = has_polish(sch) ? 1.0 : sch.final_pass_threshold;
+  detail::relax_level(st, {sch.final_newton_steps, sch.final_tolerance, pass}, final_system());
+}
+
+// S → M efficiency of a path's map, as measure_stretch reports it for the result.
+double path_efficiency(const Mesh& mesh, const detail::ParamState& st,
+                       const StretchOptions& stretch) {
+  std::vector<Vec3> points(st.pm.n_vertices());
+  for (Index v = 0; v < st.pm.n_vertices(); ++v) points[st.pm.vertex_to_input[v]] = st.sphere[v];
+  return measure_stretch(mesh, points, stretch).stretch_efficiency;
+}
+
+// A path's statistics added to the run's (its levels after the earlier ones).
+void add_statistics(SphereParamResult& into, SphereParamResult&& from) {
+  into.vertex_visits += from.vertex_visits;
+  into.global_relaxations += from.global_relaxations;
+  into.global_newton_iterations += from.global_newton_iterations;
+  into.global_newton_factorizations += from.global_newton_factorizations;
+  into.seconds_newton_hessians += from.seconds_newton_hessians;
+  into.seconds_newton_solves += from.seconds_newton_solves;
+  into.seconds_insertion += from.seconds_insertion;
+  into.converged = into.converged && from.converged;
+  for (SphereParamLevel& l : from.levels) into.levels.push_back(std::move(l));
+  from = SphereParamResult{};
+}
+
+// The schedule's paths, the better map kept and polished (parametrize_schedule.h). Returns the
+// kept path's state with the whole run's statistics (levels: first path, second, polish).
+std::unique_ptr<detail::ParamState> run_schedule(
+    const Mesh& mesh, const ProgressiveMesh& pm, const SphereParamOptions& options,
+    const ParamSchedule& sch, const ParamSchedule& second, const StretchOptions& stretch,
+    int threads, const Progress& progress,
+    const std::function<detail::PreparedNewtonSystemPtr()>& final_system) {
+  // The final level's system is first needed at the end of the first path (the progressive
+  // mesh's build may still be setting it up on the other core until then), then kept for the
+  // second path's final level and the polish, which have the same topology.
+  detail::PreparedNewtonSystemPtr prepared;
+  bool asked = false;
+  const std::function<detail::PreparedNewtonSystem*()> system = [&] {
+    if (!asked) prepared = final_system(), asked = true;
+    return prepared.get();
+  };
+  const bool two_paths = sch.second_path_growth > 0.0;
+  auto kept = std::make_unique<detail::ParamState>(mesh, pm, options, sch, stretch, threads);
+  run_path(*kept, progress, 0.0, two_paths ? 0.5 : 1.0, system);
+  SphereParamResult total;
+  add_statistics(total, std::move(kept->result));
+  if (two_paths) {
+    auto other = std::make_unique<detail::ParamState>(mesh, pm, options, second, stretch, threads);
+    run_path(*other, progress, 0.5, 1.0, system);
+    add_statistics(total, std::move(other->result));
+    // Ties keep the first path (the default effort's).
+    if (path_efficiency(mesh, *other, options.stretch) >
+        path_efficiency(mesh, *kept, options.stretch))
+      std::swap(kept, other);
+  }
+  // The polish (a level without Newton steps is only a heal and the pass: skipped without one).
+  if (has_polish(sch) && (sch.polish_newton_steps > 0 || sch.final_pass_threshold < 1.0)) {
+    detail::relax_level(
+        *kept, {sch.polish_newton_steps, sch.polish_tolerance, sch.final_pass_threshold}, system());
+    add_statistics(total, std::move(kept->result));
+  }
+  kept->result = std::move(total);
   report_progress(progress, "param", 1.0);
+  return kept;
 }
 
 void check_param_input(const Mesh& mesh, const ProgressiveMesh& pm,
@@ -261,10 +340,15 @@ void check_param_input(const Mesh& mesh, const ProgressiveMesh& pm,
   if (!(sch.level_growth > 1.0) || sch.ring_passes < 0 || sch.level_newton_steps < 0 ||
       sch.final_newton_steps < 0 || !(sch.level_tolerance >= 0.0) ||
       !(sch.final_tolerance >= 0.0) || !(sch.final_pass_threshold > 0.0) ||
-      !(sch.max_piece_chord > 0.0))
+      !(sch.max_piece_chord > 0.0) ||
+      !(sch.second_path_growth == 0.0 || sch.second_path_growth > 1.0) ||
+      sch.second_path_ring_passes < 0 || sch.second_path_level_steps < 0 ||
+      !(sch.second_path_level_tolerance >= 0.0) || sch.polish_newton_steps < 0 ||
+      !(sch.polish_tolerance >= 0.0))
     throw_invalid_input(name +
-                        ": bad schedule; need level_growth > 1, passes and steps >= 0, "
-                        "tolerances >= 0, final_pass_threshold > 0 and max_piece_chord > 0");
+                        ": bad schedule; need level_growth > 1, second_path_growth 0 or > 1, "
+                        "passes and steps >= 0, tolerances >= 0, final_pass_threshold > 0 and "
+                        "max_piece_chord > 0");
 }
 
 SphereParamResult parametrize_with(
@@ -286,10 +370,11 @@ SphereParamResult parametrize_with(
   const int threads = options.threads > 0
                           ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  detail::ParamState st(mesh, pm, options, sch, stretch, threads);
-  run_levels(st, progress, final_system);
+  const std::unique_ptr<detail::ParamState> kept = run_schedule(
+      mesh, pm, options, sch, second_path_schedule(sch), stretch, threads, progress, final_system);
+  const detail::ParamState& st = *kept;
 
-  SphereParamResult r = std::move(st.result);
+  SphereParamResult r = std::move(kept->result);
   const Index n_total = pm.n_vertices();
   r.sphere_points.assign(n_total, Vec3::Zero());
   for (Index v = 0; v < n_total; ++v) r.sphere_points[pm.vertex_to_input[v]] = st.sphere[v];

@@ -185,9 +185,74 @@ TEST(Parametrize, ScheduleRowsAreOrderedByThoroughness) {
     EXPECT_LE(hi.final_pass_threshold, lo.final_pass_threshold) << e;
     EXPECT_LE(hi.max_piece_chord, lo.max_piece_chord) << e;
     EXPECT_TRUE(lo.chord_space_projection || !hi.chord_space_projection) << e;
+    EXPECT_GE(hi.polish_newton_steps, lo.polish_newton_steps) << e;
+    EXPECT_LE(hi.polish_tolerance, lo.polish_tolerance) << e;
+    if (lo.second_path_growth > 0.0) {  // a higher row keeps the lower row's second path
+      EXPECT_EQ(hi.second_path_growth, lo.second_path_growth) << e;
+      EXPECT_EQ(hi.second_path_ring_passes, lo.second_path_ring_passes) << e;
+      EXPECT_EQ(hi.second_path_level_steps, lo.second_path_level_steps) << e;
+      EXPECT_EQ(hi.second_path_level_tolerance, lo.second_path_level_tolerance) << e;
+    }
   }
   EXPECT_THROW(param_schedule(6), Error);
   EXPECT_THROW(param_schedule(-1), Error);
+}
+
+// What makes each effort from the default up end at least as high as the one below it: a row
+// with a second path or a polish follows the default's path (its final level at least as long
+// and tight), and a row above such a row has the same paths and final level, adding only polish.
+// (The map of the kept path's final level is the start of every higher row's polish; Newton
+// steps and one-vertex moves only lower the energy.)
+TEST(Parametrize, HigherEffortsContinueTheDefaultsPath) {
+  const ParamSchedule& d = kParamSchedules[2];
+  for (std::size_t e = 3; e < kParamSchedules.size(); ++e) {
+    const ParamSchedule& hi = kParamSchedules[e];
+    EXPECT_EQ(hi.ring_passes, d.ring_passes) << e;
+    EXPECT_EQ(hi.level_growth, d.level_growth) << e;
+    EXPECT_EQ(hi.level_newton_steps, d.level_newton_steps) << e;
+    EXPECT_EQ(hi.level_tolerance, d.level_tolerance) << e;
+    EXPECT_EQ(hi.chord_space_projection, d.chord_space_projection) << e;
+    EXPECT_GE(hi.final_newton_steps, d.final_newton_steps) << e;
+    EXPECT_LE(hi.final_tolerance, d.final_tolerance) << e;
+    EXPECT_GT(hi.second_path_growth, 1.0) << e;
+    if (e == 3) continue;
+    const ParamSchedule& lo = kParamSchedules[e - 1];
+    EXPECT_EQ(hi.final_newton_steps, lo.final_newton_steps) << e;
+    EXPECT_EQ(hi.final_tolerance, lo.final_tolerance) << e;
+    EXPECT_EQ(lo.final_pass_threshold, 1.0) << e << ": only the last row may end with a pass";
+  }
+}
+
+// A second path runs from the base again: its levels follow the first path's, each path
+// reaching the input's #V, and its Newton steps count in the run's; the polish is the last
+// level. The kept map is the better one: at least the first path's alone.
+TEST(Parametrize, SecondPathAndPolishAreRecorded) {
+  const Mesh m = ellipsoid_5k();
+  ParamSchedule one = param_schedule(3);
+  one.second_path_growth = 0.0;
+  ParamSchedule two = param_schedule(3);
+  const SphereParamResult a = parametrize_sphere(m, {.threads = 1, .schedule = one});
+  const SphereParamResult b = parametrize_sphere(m, {.threads = 1, .schedule = two});
+  const SphereParamResult c = parametrize_sphere(m, {.effort = 4, .threads = 1});
+  expect_embedding(m, b);
+  expect_embedding(m, c);
+  const auto at_full = [&](const SphereParamResult& r) {
+    int n = 0;
+    for (const SphereParamLevel& l : r.levels) n += l.vertices == m.n_vertices() ? 1 : 0;
+    return n;
+  };
+  EXPECT_EQ(at_full(a), 1);  // the final level
+  EXPECT_EQ(at_full(b), 2);  // the final levels of both paths
+  EXPECT_EQ(at_full(c), 3);  // ... and the polish
+  EXPECT_GT(c.levels.back().newton_iterations, 0);
+  int sum = 0;
+  for (const SphereParamLevel& l : b.levels) sum += l.newton_iterations;
+  EXPECT_EQ(sum, b.global_newton_iterations);
+  EXPECT_GT(b.global_newton_iterations, a.global_newton_iterations);
+  EXPECT_GE(b.stretch_efficiency, a.stretch_efficiency);
+  EXPECT_GE(c.stretch_efficiency, b.stretch_efficiency - 1e-9);
+  two.second_path_growth = 1.0;
+  EXPECT_THROW(parametrize_sphere(m, {.threads = 1, .schedule = two}), Error);
 }
 
 // A schedule passed explicitly is the whole schedule: the effort's own row gives the effort's
