@@ -9,6 +9,7 @@
 //     each time #V grew by `level_growth` (and at the end): heal the worst spots with one-vertex
 //     moves, then projected-Newton steps on all vertices until the energy stops decreasing (new,
 //     not in the paper; docs/sphere.md)
+//   efforts 3..5: a second such path from the base, the better map kept, then polished
 //   rotate to the canonical orientation
 //
 // Invariant: the map is an embedding after every step (det[a, b, c] > 0 for every face).
@@ -29,7 +30,10 @@ namespace globe {
 
 struct SphereParamOptions {
   /// Time/quality trade-off 0..5: the row kParamSchedules[effort] (parametrize_schedule.h;
-  /// measured times and efficiencies per effort in docs/sphere.md).
+  /// measured times and efficiencies per effort in docs/sphere.md). From the default (2) up,
+  /// each effort ends at least as high as the one below it (with the exact integral, up to the
+  /// regularizer): 3..5 continue the default's path, add a second path and keep the better
+  /// map, and differ only in how far they polish it.
   int effort = 2;
   /// Worker threads (0 = all cores). Results do not depend on it.
   int threads = 0;
@@ -99,10 +103,12 @@ struct SphereParamResult {
   double seconds_newton_hessians = 0.0;  ///< of seconds_param: face Hessians + assembly
   double seconds_newton_solves = 0.0;    ///< of seconds_param: sparse Cholesky
   double seconds_insertion = 0.0;  ///< of seconds_param: vsplits, kernel placement, ring visits
-  std::vector<SphereParamLevel> levels;  ///< every global relaxation, coarse to fine
-  bool converged = true;                 ///< false if a visit cap stopped a pass early
-  double seconds_pm = 0.0;               ///< building the progressive mesh
-  double seconds_param = 0.0;            ///< coarse-to-fine optimization
+  /// Every global relaxation, coarse to fine: the first path's, then a second path's (efforts
+  /// 3..5: from 4 vertices again) and the polish of the kept map.
+  std::vector<SphereParamLevel> levels;
+  bool converged = true;       ///< false if a visit cap stopped a pass early
+  double seconds_pm = 0.0;     ///< building the progressive mesh
+  double seconds_param = 0.0;  ///< coarse-to-fine optimization
   double seconds_total = 0.0;
   int threads = 1;  ///< threads used
 };
