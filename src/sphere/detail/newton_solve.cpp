@@ -1,7 +1,10 @@
 #include "sphere/detail/newton_solve.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 
 #include "globe/core/huge_pages.h"
@@ -20,6 +23,44 @@ int omp_get_max_active_levels() __attribute__((weak));
 }
 
 namespace globe::detail {
+namespace {
+
+// Depth of DirectOpenMpRegions scopes on this thread.
+thread_local int direct_regions = 0;
+
+}  // namespace
+}  // namespace globe::detail
+
+// CHOLMOD (Debian's build) wraps its scatter and gather loops in OpenMP parallel regions: about
+// 28,000 per factorization of horse's final level. Inactive (ScopedSerialBlas), each still costs
+// libgomp a team of one, allocated and freed, and a futex wake-up system call at its end: 30 % of
+// the factorization's CPU time. Inside a DirectOpenMpRegions scope this thread calls the region's
+// body itself, which is what a team of one does (OpenMP sees one thread, orphaned work-sharing),
+// minus the team; elsewhere, and on every other thread, the call goes on to libgomp unchanged.
+// Whether the executable's copy of this symbol is the one CHOLMOD binds to (not, e.g., in a
+// module loaded with local symbols) changes the time only: the factor is the same bit for bit.
+extern "C" __attribute__((visibility("default"))) void GOMP_parallel(void (*fn)(void*), void* data,
+                                                                     unsigned num_threads,
+                                                                     unsigned flags) {
+  using Parallel = void (*)(void (*)(void*), void*, unsigned, unsigned);
+  static const Parallel next = reinterpret_cast<Parallel>(dlsym(RTLD_NEXT, "GOMP_parallel"));
+  if (globe::detail::direct_regions > 0 || !next) {
+    fn(data);
+    return;
+  }
+  next(fn, data, num_threads, flags);
+}
+
+namespace globe::detail {
+
+DirectOpenMpRegions::DirectOpenMpRegions() {
+  ++direct_regions;
+}
+
+DirectOpenMpRegions::~DirectOpenMpRegions() {
+  --direct_regions;
+}
+
 namespace {
 
 // The exact Hessian's Levenberg-Marquardt shift in units of ‖g‖: small enough to keep Newton
@@ -45,6 +86,9 @@ void huge_page_factor(cholmod_factor* L, cholmod_common& cc) {
     return;
   if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, L, &cc) || !L->x) return;
   advise_huge_pages(L->x, L->xsize * sizeof(double));
+  // Faulted in here: for the final level that is on the second core, ahead of the factorizations
+  // (horse: 110 MB, 0.2 s of system time in the first factorization otherwise).
+  std::memset(L->x, 0, L->xsize * sizeof(double));
 }
 
 // Nested-dissection order of the free vertices (METIS through CHOLMOD, on the vertex graph
@@ -96,6 +140,32 @@ std::vector<int> nested_dissection(const std::vector<Face>& faces, Index nf,
   return order;
 }
 
+// CHOLMOD postorders the elimination tree after our nested-dissection order. Left in the
+// factor, that permutation costs every factorization two transposes of the matrix (the permuted
+// path of cholmod_factorize); folded into the vertex numbering, the matrix arrives in factor order
+// and is used as stored: the same supernodes and the same factor, bit for bit (horse's final
+// level; with CHOLMOD's own AMD order the factor changed in the last bits, so small systems keep
+// it). The postorder keeps each vertex's two unknowns adjacent (the first is the second's only
+// child in the elimination tree), so it is a vertex permutation; otherwise nothing is folded.
+void fold_postorder(PreparedNewtonSystem& sys, const std::vector<Face>& faces, Index nf) {
+  const cholmod_factor* L = sys.cholesky.factor();
+  if (!L || L->ordering == CHOLMOD_NATURAL || !L->Perm) return;
+  const int* perm = static_cast<const int*>(L->Perm);
+  std::vector<int> position(static_cast<std::size_t>(sys.n_free));
+  for (int j = 0; j < sys.n_free; ++j) {
+    if (perm[2 * j] % 2 != 0 || perm[2 * j + 1] != perm[2 * j] + 1) return;
+    position[perm[2 * j] / 2] = j;
+  }
+  for (int& x : sys.var)
+    if (x >= 0) x = position[x];
+  sys.pattern = build_pattern_matrix(faces, nf, sys.var, 2 * sys.n_free);
+  cholmod_common& cc = sys.cholesky.cholmod();
+  cc.nmethods = 1;
+  cc.method[0].ordering = CHOLMOD_NATURAL;
+  cc.postorder = 0;
+  sys.cholesky.analyzePattern(sys.pattern.matrix);
+}
+
 struct BlasState {
   std::mutex mutex;
   int users = 0;
@@ -118,7 +188,9 @@ void set_up_system(PreparedNewtonSystem& sys, const std::vector<Face>& faces, In
   for (Index v = 0; v < nv; ++v)
     if (!(fixed && fixed[v])) sys.var[v] = sys.n_free++;
   if (sys.n_free == 0) return;
+  const DirectOpenMpRegions direct;
   SupernodalLLT& cholesky = sys.cholesky;
+  bool nested = false;
   if (sys.n_free >= nested_dissection_vertices) {
     // Unknowns renumbered in nested-dissection order, factorized in that (natural) order.
     const std::vector<int> order =
@@ -130,6 +202,7 @@ void set_up_system(PreparedNewtonSystem& sys, const std::vector<Face>& faces, In
         if (sys.var[v] >= 0) sys.var[v] = rank[sys.var[v]];
       cholesky.cholmod().nmethods = 1;
       cholesky.cholmod().method[0].ordering = CHOLMOD_NATURAL;
+      nested = true;
     }
   }
   sys.pattern = build_pattern_matrix(faces, nf, sys.var, 2 * sys.n_free);
@@ -147,6 +220,7 @@ void set_up_system(PreparedNewtonSystem& sys, const std::vector<Face>& faces, In
   cholesky.cholmod().print = 0;
   // The pattern is fixed, so one symbolic analysis serves every step.
   cholesky.analyzePattern(sys.pattern.matrix);
+  if (nested && cholesky.info() == Eigen::Success) fold_postorder(sys, faces, nf);
   huge_page_factor(cholesky.factor(), cholesky.cholmod());
   sys.analysed = true;
 }
