@@ -184,7 +184,6 @@ TEST(Parametrize, ScheduleRowsAreOrderedByThoroughness) {
     EXPECT_LE(hi.final_tolerance, lo.final_tolerance) << e;
     EXPECT_LE(hi.final_pass_threshold, lo.final_pass_threshold) << e;
     EXPECT_LE(hi.max_piece_chord, lo.max_piece_chord) << e;
-    EXPECT_TRUE(lo.chord_space_projection || !hi.chord_space_projection) << e;
     EXPECT_GE(hi.polish_newton_steps, lo.polish_newton_steps) << e;
     EXPECT_LE(hi.polish_tolerance, lo.polish_tolerance) << e;
     if (lo.second_path_growth > 0.0) {  // a higher row keeps the lower row's second path
@@ -196,6 +195,22 @@ TEST(Parametrize, ScheduleRowsAreOrderedByThoroughness) {
   }
   EXPECT_THROW(param_schedule(6), Error);
   EXPECT_THROW(param_schedule(-1), Error);
+}
+
+// Efforts 0..2 follow one path and differ only in the final level's length, so each one's final
+// steps continue those of the one below.
+TEST(Parametrize, LowEffortsShareOnePath) {
+  for (std::size_t e = 1; e <= 2; ++e) {
+    const ParamSchedule& lo = kParamSchedules[e - 1];
+    const ParamSchedule& hi = kParamSchedules[e];
+    EXPECT_EQ(hi.ring_passes, lo.ring_passes) << e;
+    EXPECT_EQ(hi.level_growth, lo.level_growth) << e;
+    EXPECT_EQ(hi.level_newton_steps, lo.level_newton_steps) << e;
+    EXPECT_EQ(hi.level_tolerance, lo.level_tolerance) << e;
+    EXPECT_EQ(hi.max_piece_chord, lo.max_piece_chord) << e;
+    EXPECT_EQ(hi.second_path_growth, 0.0) << e;
+    EXPECT_EQ(hi.polish_newton_steps, 0) << e;
+  }
 }
 
 // What makes each effort from the default up end at least as high as the one below it: a row
@@ -211,7 +226,6 @@ TEST(Parametrize, HigherEffortsContinueTheDefaultsPath) {
     EXPECT_EQ(hi.level_growth, d.level_growth) << e;
     EXPECT_EQ(hi.level_newton_steps, d.level_newton_steps) << e;
     EXPECT_EQ(hi.level_tolerance, d.level_tolerance) << e;
-    EXPECT_EQ(hi.chord_space_projection, d.chord_space_projection) << e;
     EXPECT_GE(hi.final_newton_steps, d.final_newton_steps) << e;
     EXPECT_LE(hi.final_tolerance, d.final_tolerance) << e;
     EXPECT_GT(hi.second_path_growth, 1.0) << e;

@@ -48,10 +48,6 @@ struct ParamSchedule {
   /// exact integral has no pieces): pieces no longer than this chord. The reported efficiency is
   /// always measured with the caller's StretchOptions.
   double max_piece_chord = 0.3;
-  /// Newton Hessians projected per face in chord space (drops each face's rotation curvature:
-  /// cheaper, converges only linearly) instead of the exact 6×6 projection, whose last level
-  /// converges to where scaled and translated copies agree to 1e-9 (tests/holes).
-  bool chord_space_projection = true;
   /// A second coarse-to-fine path from the base tetrahedron, with these in place of
   /// ring_passes, level_growth, level_newton_steps and level_tolerance (its final level as the
   /// first path's): the map of higher S → M efficiency is kept. 0 = no second path.
@@ -68,15 +64,16 @@ struct ParamSchedule {
 /// The schedule of each effort level, index = effort. Rows are ordered by thoroughness: each
 /// row is at least as thorough as the one above it (tests/sphere/test_parametrize.cpp).
 inline constexpr std::array<ParamSchedule, 6> kParamSchedules = {{
+    // Efforts 0..2: one path, differing only in how far its final level runs, so each continues
+    // the steps of the one below and ends at least as low in energy.
     {.ring_passes = 1,
      .level_growth = 4.0,
-     .level_newton_steps = 20,
+     .level_newton_steps = 30,
      .level_tolerance = 1e-3,
      .final_newton_steps = 5,
      .final_tolerance = 1e-3,
      .final_pass_threshold = 1.0,
-     .max_piece_chord = 0.3,
-     .chord_space_projection = true},
+     .max_piece_chord = 0.3},
     {.ring_passes = 1,
      .level_growth = 4.0,
      .level_newton_steps = 30,
@@ -84,8 +81,7 @@ inline constexpr std::array<ParamSchedule, 6> kParamSchedules = {{
      .final_newton_steps = 10,
      .final_tolerance = 4e-4,
      .final_pass_threshold = 1.0,
-     .max_piece_chord = 0.3,
-     .chord_space_projection = true},
+     .max_piece_chord = 0.3},
     {.ring_passes = 1,  // the default effort
      .level_growth = 4.0,
      .level_newton_steps = 30,
@@ -93,8 +89,7 @@ inline constexpr std::array<ParamSchedule, 6> kParamSchedules = {{
      .final_newton_steps = 30,
      .final_tolerance = 4e-4,
      .final_pass_threshold = 1.0,
-     .max_piece_chord = 0.3,
-     .chord_space_projection = true},
+     .max_piece_chord = 0.3},
     // Efforts 3..5: the default's path (its final level continued to 60 @ 3e-5) and a second,
     // thorough path (vertex insertion relaxed every ×2 of #V, levels to 3e-4); the better map
     // is kept, then polished. The three rows differ only in the polish (docs/sphere.md).
@@ -106,7 +101,6 @@ inline constexpr std::array<ParamSchedule, 6> kParamSchedules = {{
      .final_tolerance = 3e-5,
      .final_pass_threshold = 1.0,
      .max_piece_chord = 0.2,
-     .chord_space_projection = true,
      .second_path_growth = 2.0,
      .second_path_ring_passes = 1,
      .second_path_level_steps = 30,
@@ -121,7 +115,6 @@ inline constexpr std::array<ParamSchedule, 6> kParamSchedules = {{
      .final_tolerance = 3e-5,
      .final_pass_threshold = 1.0,
      .max_piece_chord = 0.15,
-     .chord_space_projection = true,
      .second_path_growth = 2.0,
      .second_path_ring_passes = 1,
      .second_path_level_steps = 30,
@@ -136,7 +129,6 @@ inline constexpr std::array<ParamSchedule, 6> kParamSchedules = {{
      .final_tolerance = 3e-5,
      .final_pass_threshold = 1e-5,
      .max_piece_chord = 0.1,
-     .chord_space_projection = true,
      .second_path_growth = 2.0,
      .second_path_ring_passes = 1,
      .second_path_level_steps = 30,

@@ -55,7 +55,6 @@ void newton_steps(ParamState& st, const LevelRelaxation& level, PreparedNewtonSy
   go.relative_tolerance = level.tolerance;
   go.threads = st.threads;
   go.smooth_line_search = st.options.reproducible;
-  go.chord_space_projection = st.schedule.chord_space_projection;
   if (st.options.reproducible && final_level) {
     // The final level's projected steps end linearly, leaving scaled copies' maps ~1e-5 apart;
     // exact-Hessian steps from a small gain on, polished to a decrement at rounding level,
