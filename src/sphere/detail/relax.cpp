@@ -33,8 +33,8 @@ constexpr std::size_t kMinParallelRound = 64;
 // ... and the others in tasks of this many visits (a visit is a few microseconds).
 constexpr std::size_t kVisitsPerTask = 16;
 // Each sweep visits this fraction of the pending vertices, those of highest priority: closer to
-// the queue's order than sweeping all (gargoyle at 480k faces: S → M 0.7457797 with 707.8k
-// visits at 1/4, 0.7457774 with 710.2k at 1, the queue 0.7457778 with 701.4k).
+// the queue's order than sweeping all, for about the same visits (docs/sphere.md,
+// "Batches").
 constexpr double kSweepFraction = 0.25;
 
 // Relative star-energy change of a move: the priority it adds to the vertex and its neighbours.
