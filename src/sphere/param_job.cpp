@@ -150,13 +150,7 @@ ConstrainResult pin_sphere_map(const PreparedInput& in, const std::string& pin_f
   resolve_pins(mesh, pin_file, local, vertices, targets);
   const ConstrainResult c =
       constrain_sphere_map(in.mesh, result.sphere_points, vertices, targets, options, progress);
-  const StretchResult st = measure_stretch(in.mesh, result.sphere_points, options.stretch);
-  result.stretch_efficiency = st.stretch_efficiency;
-  result.rms_stretch = st.rms_stretch;
-  result.linf_stretch = st.linf_stretch;
-  result.flipped_triangles = st.flipped_triangles;
-  result.min_spherical_area = st.min_spherical_area;
-  result.spherical_area = st.spherical_area;
+  result.set_stretch_statistics(measure_stretch(in.mesh, result.sphere_points, options.stretch));
   return c;
 }
 

@@ -389,13 +389,7 @@ SphereParamResult parametrize_with(
     const Mat3 rot = canonical_rotation(mesh, r.sphere_points);
     for (Vec3& q : r.sphere_points) q = (rot * q).normalized();
   }
-  const StretchResult m = measure_stretch(mesh, r.sphere_points, options.stretch);
-  r.stretch_efficiency = m.stretch_efficiency;
-  r.rms_stretch = m.rms_stretch;
-  r.linf_stretch = m.linf_stretch;
-  r.flipped_triangles = m.flipped_triangles;
-  r.min_spherical_area = m.min_spherical_area;
-  r.spherical_area = m.spherical_area;
+  r.set_stretch_statistics(measure_stretch(mesh, r.sphere_points, options.stretch));
   r.threads = threads;
   r.seconds_param = watch.seconds();
   r.seconds_total = r.seconds_param;
@@ -403,5 +397,14 @@ SphereParamResult parametrize_with(
 }
 
 }  // namespace
+
+void SphereParamResult::set_stretch_statistics(const StretchResult& measured) {
+  stretch_efficiency = measured.stretch_efficiency;
+  rms_stretch = measured.rms_stretch;
+  linf_stretch = measured.linf_stretch;
+  flipped_triangles = measured.flipped_triangles;
+  min_spherical_area = measured.min_spherical_area;
+  spherical_area = measured.spherical_area;
+}
 
 }  // namespace globe

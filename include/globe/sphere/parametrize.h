@@ -25,6 +25,7 @@
 #include "globe/pm/progressive_mesh.h"
 #include "globe/sphere/optimize.h"
 #include "globe/sphere/parametrize_schedule.h"
+#include "globe/sphere/stretch.h"
 
 namespace globe {
 
@@ -111,6 +112,10 @@ struct SphereParamResult {
   double seconds_param = 0.0;  ///< coarse-to-fine optimization
   double seconds_total = 0.0;
   int threads = 1;  ///< threads used
+
+  /// Takes the map's statistics from a measure_stretch of it (efficiency, rms and L∞ stretch,
+  /// flipped triangles, spherical areas).
+  void set_stretch_statistics(const StretchResult& measured);
 };
 
 /// Parametrizes a closed genus-0 manifold triangle mesh onto the unit sphere. Builds the
