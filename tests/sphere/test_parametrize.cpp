@@ -171,6 +171,14 @@ TEST(Parametrize, PaperLineSearchMethodWorks) {
   EXPECT_GT(r.stretch_efficiency, 0.9);
 }
 
+// The first path's fields of two rows are the same: insertion, level growth, level steps.
+void expect_same_path(const ParamSchedule& a, const ParamSchedule& b, std::size_t e) {
+  EXPECT_EQ(a.ring_passes, b.ring_passes) << e;
+  EXPECT_EQ(a.level_growth, b.level_growth) << e;
+  EXPECT_EQ(a.level_newton_steps, b.level_newton_steps) << e;
+  EXPECT_EQ(a.level_tolerance, b.level_tolerance) << e;
+}
+
 // Each effort's row is at least as thorough as the one below it, in every field.
 TEST(Parametrize, ScheduleRowsAreOrderedByThoroughness) {
   for (std::size_t e = 1; e < kParamSchedules.size(); ++e) {
@@ -203,10 +211,7 @@ TEST(Parametrize, LowEffortsShareOnePath) {
   for (std::size_t e = 1; e <= 2; ++e) {
     const ParamSchedule& lo = kParamSchedules[e - 1];
     const ParamSchedule& hi = kParamSchedules[e];
-    EXPECT_EQ(hi.ring_passes, lo.ring_passes) << e;
-    EXPECT_EQ(hi.level_growth, lo.level_growth) << e;
-    EXPECT_EQ(hi.level_newton_steps, lo.level_newton_steps) << e;
-    EXPECT_EQ(hi.level_tolerance, lo.level_tolerance) << e;
+    expect_same_path(hi, lo, e);
     EXPECT_EQ(hi.max_piece_chord, lo.max_piece_chord) << e;
     EXPECT_EQ(hi.second_path_growth, 0.0) << e;
     EXPECT_EQ(hi.polish_newton_steps, 0) << e;
@@ -222,10 +227,7 @@ TEST(Parametrize, HigherEffortsContinueTheDefaultsPath) {
   const ParamSchedule& d = kParamSchedules[2];
   for (std::size_t e = 3; e < kParamSchedules.size(); ++e) {
     const ParamSchedule& hi = kParamSchedules[e];
-    EXPECT_EQ(hi.ring_passes, d.ring_passes) << e;
-    EXPECT_EQ(hi.level_growth, d.level_growth) << e;
-    EXPECT_EQ(hi.level_newton_steps, d.level_newton_steps) << e;
-    EXPECT_EQ(hi.level_tolerance, d.level_tolerance) << e;
+    expect_same_path(hi, d, e);
     EXPECT_GE(hi.final_newton_steps, d.final_newton_steps) << e;
     EXPECT_LE(hi.final_tolerance, d.final_tolerance) << e;
     EXPECT_GT(hi.second_path_growth, 1.0) << e;
