@@ -267,12 +267,17 @@ void run_path(detail::ParamState& st, const Progress& progress, double from, dou
   detail::relax_level(st, {sch.final_newton_steps, sch.final_tolerance, pass}, final_system());
 }
 
+// A path's sphere points (progressive-mesh order) in the input's vertex order.
+std::vector<Vec3> input_order_points(const detail::ParamState& st) {
+  std::vector<Vec3> points(st.pm.n_vertices());
+  for (Index v = 0; v < st.pm.n_vertices(); ++v) points[st.pm.vertex_to_input[v]] = st.sphere[v];
+  return points;
+}
+
 // S → M efficiency of a path's map, as measure_stretch reports it for the result.
 double path_efficiency(const Mesh& mesh, const detail::ParamState& st,
                        const StretchOptions& stretch) {
-  std::vector<Vec3> points(st.pm.n_vertices());
-  for (Index v = 0; v < st.pm.n_vertices(); ++v) points[st.pm.vertex_to_input[v]] = st.sphere[v];
-  return measure_stretch(mesh, points, stretch).stretch_efficiency;
+  return measure_stretch(mesh, input_order_points(st), stretch).stretch_efficiency;
 }
 
 // A path's statistics added to the run's (its levels after the earlier ones).
@@ -379,12 +384,9 @@ SphereParamResult parametrize_with(
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const std::unique_ptr<detail::ParamState> kept = run_schedule(
       mesh, pm, options, sch, second_path_schedule(sch), stretch, threads, progress, final_system);
-  const detail::ParamState& st = *kept;
 
   SphereParamResult r = std::move(kept->result);
-  const Index n_total = pm.n_vertices();
-  r.sphere_points.assign(n_total, Vec3::Zero());
-  for (Index v = 0; v < n_total; ++v) r.sphere_points[pm.vertex_to_input[v]] = st.sphere[v];
+  r.sphere_points = input_order_points(*kept);
   if (options.canonical_orientation) {
     const Mat3 rot = canonical_rotation(mesh, r.sphere_points);
     for (Vec3& q : r.sphere_points) q = (rot * q).normalized();
